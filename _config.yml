@@ -1,0 +1,59 @@
+# Jupyter Book 1 configuration of "Bicycle stability and control".
+title: Bicycle stability and control
+author: The bikelib authors, after A. de Carvalho Dias (IME-USP)
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns: [.venv, _build, "**.ipynb_checkpoints", README.md, tests, benchmarks]
+
+execute:
+  # Every notebook is executed by the build; results are cached in
+  # _build/.jupyter_cache so that an unchanged rebuild does not run them again.
+  execute_notebooks: cache
+  timeout: 600
+  allow_errors: false
+  stderr_output: show
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - substitution
+
+bibtex_bibfiles:
+  - book/references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  thebe: false
+
+sphinx:
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+  config:
+    # a failing cell fails the build
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    bibtex_reference_style: author_year
+    numfig: true
+    math_numfig: true
+    suppress_warnings: ["mystnb.unknown_mime_type"]
+    # The build is offline (no intersphinx): types of other packages are not
+    # cross-referenced; everything of bikelib must resolve.
+    nitpick_ignore_regex:
+      - ["py:class", "(numpy|np|collections\\.abc|control|matplotlib|sympy)\\..*"]
+    autodoc_typehints: description
+    napoleon_use_rtype: false
+    mathjax3_config:
+      tex:
+        macros:
+          R: "\\mathbb{R}"

@@ -1,0 +1,37 @@
+"""Timings of bikelib's hot paths (a benchmark, not a test): `make bench`.
+
+Targets on the book's 2-core machine: eigenvalues over 1,000 speeds in at most
+3 ms, stable_speed_range in at most 1 ms.
+"""
+
+import timeit
+
+import numpy as np
+
+import bikelib
+
+
+def best_ms(stmt, number: int, repeat: int = 7) -> float:
+    """Best time of one call, in milliseconds, over `repeat` runs of `number` calls."""
+    return 1e3 * min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
+
+
+def main() -> None:
+    p = bikelib.benchmark()
+    v1k = np.linspace(0.0, 10.0, 1_000)
+    v100k = np.linspace(0.0, 10.0, 100_000)
+    rows = [
+        ("canonical_matrices", best_ms(lambda: bikelib.canonical_matrices(p), 200)),
+        ("eigenvalues, 1,000 speeds (batched)", best_ms(lambda: bikelib.eigenvalues(p, v1k), 20)),
+        ("eigenvalues, 1,000 speeds (per-speed loop, for comparison)",
+         best_ms(lambda: [bikelib.eigenvalues(p, v) for v in v1k], 1, repeat=3)),
+        ("eigenvalues, 100,000 speeds (batched)", best_ms(lambda: bikelib.eigenvalues(p, v100k), 1, repeat=3)),
+        ("stable_speed_range", best_ms(lambda: bikelib.stable_speed_range(p), 200)),
+    ]
+    width = max(len(name) for name, _ in rows)
+    for name, ms in rows:
+        print(f"{name:<{width}}  {ms:10.3f} ms")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,444 @@
+r"""The linear Carvallo-Whipple bicycle: canonical matrices, state space, stability.
+
+The equations of motion are (Meijaard et al. 2007, eq. 5.3)
+
+.. math::
+
+    M \ddot q + v C_1 \dot q + (g K_0 + v^2 K_2) q = f,
+    \qquad q = (\phi, \delta), \quad f = (T_\phi, T_\delta).
+
+The closed-form expressions of the benchmark's Appendix A exist exactly once,
+in :func:`intermediate_quantities` and :func:`matrix_entries`. They are written
+with plain arithmetic plus the ``sin``/``cos`` they are given, so the same code
+evaluates with floats, with NumPy arrays (many bicycles at once) or with SymPy
+symbols (see ``bikelib.symbolic``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.polynomial import polynomial as P
+
+from .parameters import BenchmarkParameters
+
+__all__ = [
+    "intermediate_quantities",
+    "matrix_entries",
+    "canonical_matrices",
+    "state_matrices",
+    "state_space",
+    "eigenvalues",
+    "characteristic_polynomial",
+    "StableSpeedRange",
+    "stable_speed_intervals",
+    "stable_speed_range",
+    "STATE_NAMES",
+    "INPUT_NAMES",
+]
+
+STATE_NAMES = ("phi", "delta", "phi_dot", "delta_dot")
+INPUT_NAMES = ("T_phi", "T_delta")
+
+#: Order of the quantities returned by :func:`intermediate_quantities`.
+QUANTITY_NAMES = (
+    "mT", "xT", "zT", "ITxx", "ITxz", "ITzz",
+    "mA", "xA", "zA", "IAxx", "IAxz", "IAzz",
+    "uA", "IAll", "IAlx", "IAlz", "mu", "SR", "SF", "ST", "SA",
+)
+
+
+def intermediate_quantities(
+    p: Any, sin: Callable[[Any], Any] = np.sin, cos: Callable[[Any], Any] = np.cos
+) -> dict[str, Any]:
+    r"""The intermediate quantities of the benchmark's Appendix A.
+
+    Totals of the whole bicycle (T), of the front assembly (A = H + F), the
+    front assembly's inertia about the steer axis (``IAll`` is
+    :math:`I_{A\lambda\lambda}`, ``IAlx``, ``IAlz``), the trail ratio
+    :math:`\mu = (c/w)\cos\lambda`, and the gyrostatic coefficients ``SR``,
+    ``SF``, ``ST`` and the static moment ``SA``.
+
+    Parameters
+    ----------
+    p
+        Anything with the 26 parameter attributes: a
+        :class:`~bikelib.parameters.BenchmarkParameters` (floats), a namespace
+        of NumPy arrays (evaluated element-wise with broadcasting) or of SymPy
+        symbols.
+    sin, cos
+        The sine and cosine to use: ``numpy.sin`` for numbers and arrays,
+        ``sympy.sin`` for symbols.
+
+    Returns
+    -------
+    dict
+        The quantities keyed by the names of ``QUANTITY_NAMES``, in that order
+        (masses [kg], lengths [m], inertias [kg m^2], ``mu`` [-], ``S*``
+        [kg m]).
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> q = intermediate_quantities(benchmark())
+    >>> float(q["mT"]), round(float(q["zT"]), 12)
+    (94.0, -0.861170212766)
+    """
+    mT = p.mR + p.mB + p.mH + p.mF
+    xT = (p.xB * p.mB + p.xH * p.mH + p.w * p.mF) / mT
+    zT = (-p.rR * p.mR + p.zB * p.mB + p.zH * p.mH - p.rF * p.mF) / mT
+    ITxx = (p.IRxx + p.IBxx + p.IHxx + p.IFxx
+            + p.mR * p.rR**2 + p.mB * p.zB**2 + p.mH * p.zH**2 + p.mF * p.rF**2)
+    ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * p.w * p.rF
+    IRzz, IFzz = p.IRxx, p.IFxx  # the wheels are axisymmetric
+    ITzz = IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB**2 + p.mH * p.xH**2 + p.mF * p.w**2
+    mA = p.mH + p.mF
+    xA = (p.xH * p.mH + p.w * p.mF) / mA
+    zA = (p.zH * p.mH - p.rF * p.mF) / mA
+    IAxx = p.IHxx + p.IFxx + p.mH * (p.zH - zA) ** 2 + p.mF * (p.rF + zA) ** 2
+    IAxz = p.IHxz - p.mH * (p.xH - xA) * (p.zH - zA) + p.mF * (p.w - xA) * (p.rF + zA)
+    IAzz = p.IHzz + IFzz + p.mH * (p.xH - xA) ** 2 + p.mF * (p.w - xA) ** 2
+    sl, cl = sin(p.lam), cos(p.lam)
+    uA = (xA - p.w - p.c) * cl - zA * sl
+    IAll = mA * uA**2 + IAxx * sl**2 + 2 * IAxz * sl * cl + IAzz * cl**2
+    IAlx = -mA * uA * zA + IAxx * sl + IAxz * cl
+    IAlz = mA * uA * xA + IAxz * sl + IAzz * cl
+    mu = p.c / p.w * cl
+    SR = p.IRyy / p.rR
+    SF = p.IFyy / p.rF
+    ST = SR + SF
+    SA = mA * uA + mu * mT * xT
+    values = locals()
+    return {name: values[name] for name in QUANTITY_NAMES}
+
+
+def matrix_entries(
+    p: Any, sin: Callable[[Any], Any] = np.sin, cos: Callable[[Any], Any] = np.cos
+) -> dict[str, tuple[tuple[Any, Any], tuple[Any, Any]]]:
+    r"""Entries of :math:`M, C_1, K_0, K_2` as nested tuples (benchmark App. A).
+
+    Same arguments as :func:`intermediate_quantities`; the result is a dict
+    ``{"M": ((Mpp, Mpd), (Mdp, Mdd)), "C1": ..., "K0": ..., "K2": ...}``.
+    Units: M [kg m^2], C1 [kg m^2/s per m/s = kg m], K0 [kg m] (times g gives
+    N m/rad), K2 [kg] (times v^2 gives N m/rad).
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> e = matrix_entries(benchmark())
+    >>> round(float(e["M"][0][0]), 8)
+    80.81722
+    """
+    q = intermediate_quantities(p, sin, cos)
+    sl, cl = sin(p.lam), cos(p.lam)
+    mu, ST, SF, SA = q["mu"], q["ST"], q["SF"], q["SA"]
+    mTzT = q["mT"] * q["zT"]
+    zero = 0 * p.w  # a zero of the right kind: float, array or SymPy
+    M_pd = q["IAlx"] + mu * q["ITxz"]
+    M = ((q["ITxx"], M_pd), (M_pd, q["IAll"] + 2 * mu * q["IAlz"] + mu**2 * q["ITzz"]))
+    K0 = ((mTzT, -SA), (-SA, -SA * sl))
+    K2 = ((zero, (ST - mTzT) / p.w * cl), (zero, (SA + SF * sl) / p.w * cl))
+    C1 = (
+        (zero, mu * ST + SF * cl + q["ITxz"] / p.w * cl - mu * mTzT),
+        (-(mu * ST + SF * cl), q["IAlz"] / p.w * cl + mu * (SA + q["ITzz"] / p.w * cl)),
+    )
+    return {"M": M, "C1": C1, "K0": K0, "K2": K2}
+
+
+def _as_array(entries: tuple[tuple[Any, Any], tuple[Any, Any]]) -> np.ndarray:
+    """Stack 2x2 nested entries (scalars or broadcastable arrays) to (..., 2, 2)."""
+    flat = np.broadcast_arrays(*(np.asarray(e, dtype=float) for row in entries for e in row))
+    return np.stack(flat, axis=-1).reshape(flat[0].shape + (2, 2))
+
+
+def canonical_matrices(
+    p: Any,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The canonical matrices ``(M, C1, K0, K2)`` of the benchmark bicycle model.
+
+    Parameters
+    ----------
+    p
+        A :class:`~bikelib.parameters.BenchmarkParameters`, or any object
+        whose 26 parameter attributes are NumPy arrays that broadcast together
+        (then every matrix has shape ``broadcast_shape + (2, 2)``).
+
+    Returns
+    -------
+    M, C1, K0, K2 : numpy.ndarray
+        Mass matrix [kg m^2], velocity-damping-like matrix [kg m], gravity
+        stiffness [kg m] and velocity-squared stiffness [kg] matrices.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> M, C1, K0, K2 = canonical_matrices(benchmark())
+    >>> M.round(8)
+    array([[80.81722   ,  2.31941332],
+           [ 2.31941332,  0.29784188]])
+    >>> K2.round(8)
+    array([[ 0.        , 76.5973459 ],
+           [ 0.        ,  2.65431524]])
+    """
+    e = matrix_entries(p)
+    return tuple(_as_array(e[k]) for k in ("M", "C1", "K0", "K2"))
+
+
+def _speeds(v: Any) -> np.ndarray:
+    """Validate speeds: a finite scalar or 1-D array [m/s]."""
+    arr = np.asarray(v, dtype=float)
+    if arr.ndim > 1:
+        raise ValueError(f"v has shape {arr.shape}: must be a scalar or a 1-D array")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"v = {v!r}: speeds must be finite")
+    return arr
+
+
+def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarray]:
+    r"""First-order form :math:`\dot x = A x + B u`, batched over speed.
+
+    The state is ``x = [phi, delta, phi_dot, delta_dot]`` [rad, rad, rad/s,
+    rad/s] and the input ``u = [T_phi, T_delta]`` [N m]:
+
+    .. math::
+
+        A = \begin{bmatrix} 0 & I \\ -M^{-1}(g K_0 + v^2 K_2) & -v M^{-1} C_1
+        \end{bmatrix}, \qquad B = \begin{bmatrix} 0 \\ M^{-1} \end{bmatrix}.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], a scalar or a 1-D array of ``n`` speeds.
+
+    Returns
+    -------
+    A, B : numpy.ndarray
+        Shapes ``(4, 4)`` and ``(4, 2)`` for a scalar speed, ``(n, 4, 4)`` and
+        ``(n, 4, 2)`` for an array, computed in one batched step.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> A, B = state_matrices(benchmark(), [0.0, 5.0])
+    >>> A.shape, B.shape
+    ((2, 4, 4), (2, 4, 2))
+    """
+    speeds = _speeds(v)
+    M, C1, K0, K2 = canonical_matrices(p)
+    Minv = np.linalg.inv(M)
+    vv = speeds[..., None, None]
+    A = np.zeros(speeds.shape + (4, 4))
+    A[..., 0, 2] = A[..., 1, 3] = 1.0
+    A[..., 2:, :2] = -Minv @ (p.g * K0 + vv**2 * K2)
+    A[..., 2:, 2:] = -vv * (Minv @ C1)
+    B = np.zeros(speeds.shape + (4, 2))
+    B[..., 2:, :] = Minv
+    return A, B
+
+
+def state_space(p: BenchmarkParameters, v: float) -> Any:
+    """A :class:`control.StateSpace` of the bicycle at one speed.
+
+    States ``phi, delta, phi_dot, delta_dot``, inputs ``T_phi, T_delta`` and
+    outputs ``phi, delta, phi_dot, delta_dot`` (the full state, ``C = I``);
+    pick outputs with python-control's indexing, e.g. ``sys[1, 1]`` for steer
+    torque to steer angle, the output the thesis chose.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> sys = state_space(benchmark(), 5.0)
+    >>> sys.input_labels, sys.output_labels[1]
+    (['T_phi', 'T_delta'], 'delta')
+    """
+    import control
+
+    if np.ndim(v) != 0:
+        raise ValueError(f"v = {v!r}: state_space takes one speed (a scalar)")
+    A, B = state_matrices(p, v)
+    return control.ss(
+        A, B, np.eye(4), np.zeros((4, 2)),
+        states=list(STATE_NAMES), inputs=list(INPUT_NAMES),
+        outputs=list(STATE_NAMES), name=f"bicycle_v{float(v):g}",
+    )
+
+
+def eigenvalues(p: BenchmarkParameters, speeds: Any) -> np.ndarray:
+    """Eigenvalues of the uncontrolled bicycle against speed, in one batched call.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    speeds
+        Forward speeds [m/s], scalar or 1-D array of ``n`` speeds.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex array of shape ``(n, 4)`` [1/s] (``(4,)`` for a scalar), each
+        row sorted by real part. The order is *not* a mode labelling.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> ev = eigenvalues(benchmark(), [0.0, 5.0])
+    >>> ev.shape
+    (2, 4)
+    >>> ev[0].real.round(6)
+    array([-5.530944, -3.131643,  3.131643,  5.530944])
+    """
+    A, _ = state_matrices(p, speeds)
+    ev = np.linalg.eigvals(A)
+    order = np.lexsort((ev.imag, ev.real), axis=-1)
+    return np.take_along_axis(ev, order, axis=-1)
+
+
+def _mixdet(X: np.ndarray, Y: np.ndarray) -> float:
+    """The mixed term of det(X + Y) - det X - det Y for 2x2 matrices."""
+    return X[0, 0] * Y[1, 1] + X[1, 1] * Y[0, 0] - X[0, 1] * Y[1, 0] - X[1, 0] * Y[0, 1]
+
+
+def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
+    r"""Coefficients of :math:`\det(M s^2 + v C_1 s + g K_0 + v^2 K_2)` in s and v.
+
+    Returns
+    -------
+    numpy.ndarray
+        Array ``a`` of shape ``(5, 5)`` with ``a[k, j]`` the coefficient of
+        :math:`s^k v^j` [kg^2 m^4 times the units of s^-k v^-j]. Each
+        coefficient of the quartic in s is a polynomial in v; only the powers
+        with ``k + j`` even occur.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> a = characteristic_polynomial(benchmark())
+    >>> bool(a[4, 0] > 0), float(a[4, 1])
+    (True, 0.0)
+    """
+    M, C1, K0, K2 = canonical_matrices(p)
+    g = p.g
+    det = np.linalg.det
+    a = np.zeros((5, 5))
+    a[4, 0] = det(M)
+    a[3, 1] = _mixdet(M, C1)
+    a[2, 0] = g * _mixdet(M, K0)
+    a[2, 2] = _mixdet(M, K2) + det(C1)
+    a[1, 1] = g * _mixdet(C1, K0)
+    a[1, 3] = _mixdet(C1, K2)
+    a[0, 0] = g**2 * det(K0)
+    a[0, 2] = g * _mixdet(K0, K2)
+    a[0, 4] = det(K2)
+    return a
+
+
+def _hurwitz_polynomials(p: BenchmarkParameters) -> list[np.ndarray]:
+    """Routh-Hurwitz conditions of the quartic as polynomials in u = v^2.
+
+    The quartic a4 s^4 + a3 s^3 + a2 s^2 + a1 s + a0 has all roots in the open
+    left half plane iff a0, a1, a2, a3, a4 > 0 and
+    H3 = a1 a2 a3 - a0 a3^2 - a4 a1^2 > 0. With a3 = v b3, a1 = v b1, and all
+    of b3, a2, b1, a0 polynomials in u = v^2, for v > 0 the conditions become
+    b3, a2, b1, a0, H3 / v^2 > 0 in u (ascending coefficients).
+    """
+    a = characteristic_polynomial(p)
+    b3 = np.array([a[3, 1]])
+    a2 = np.array([a[2, 0], a[2, 2]])
+    b1 = np.array([a[1, 1], a[1, 3]])
+    a0 = np.array([a[0, 0], a[0, 2], a[0, 4]])
+    a4 = np.array([a[4, 0]])
+    h3 = P.polysub(
+        P.polymul(P.polymul(b1, a2), b3),
+        P.polyadd(P.polymul(a0, P.polymul(b3, b3)), P.polymul(a4, P.polymul(b1, b1))),
+    )
+    return [b3, a2, b1, a0, h3]
+
+
+class StableSpeedRange(NamedTuple):
+    """An interval of forward speed [m/s] in which the bicycle is self-stable."""
+
+    v_weave: float
+    """The lower bound [m/s], where the weave mode becomes stable (a Hopf bifurcation)."""
+    v_capsize: float
+    """The upper bound [m/s], where the capsize mode becomes unstable (``inf`` if never)."""
+
+
+def stable_speed_intervals(p: BenchmarkParameters) -> list[StableSpeedRange]:
+    """All intervals of positive speed in which the uncontrolled bicycle is stable.
+
+    The boundaries are exact: roots of the Routh-Hurwitz polynomials, which
+    are polynomials in v^2 (see :func:`characteristic_polynomial`), refined by
+    Newton steps, not read off a speed grid. Between consecutive roots the
+    stability is decided at one interior speed.
+
+    Returns
+    -------
+    list of StableSpeedRange
+        Sorted, disjoint open intervals; empty if the bicycle is never
+        self-stable. The last upper bound is ``inf`` if the bicycle stays
+        stable at every higher speed.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> [tuple(round(x, 9) for x in r) for r in stable_speed_intervals(benchmark())]
+    [(4.292382536, 6.024262015)]
+    >>> stable_speed_intervals(benchmark().replace(c=-0.08))
+    []
+    """
+    polys = _hurwitz_polynomials(p)
+    roots = []
+    for poly in polys:
+        trimmed = P.polytrim(poly)
+        if len(trimmed) < 2:
+            continue
+        for r in P.polyroots(trimmed):
+            if abs(r.imag) <= 1e-9 * max(1.0, abs(r.real)) and r.real > 0:
+                u = r.real
+                deriv = P.polyder(trimmed)
+                for _ in range(3):  # polish the root in u
+                    slope = P.polyval(u, deriv)
+                    if slope == 0:
+                        break
+                    u -= P.polyval(u, trimmed) / slope
+                roots.append(np.sqrt(u))
+    edges = np.unique(np.concatenate([[0.0], np.asarray(roots, dtype=float)]))
+    upper = np.append(edges[1:], np.inf)
+    probes = np.where(np.isinf(upper), 2 * edges + 1.0, 0.5 * (edges + upper))
+    u_probe = probes**2
+    stable = np.all([P.polyval(u_probe, poly) > 0 for poly in polys], axis=0)
+    intervals: list[StableSpeedRange] = []
+    for lo, hi, ok in zip(edges, upper, stable):
+        if not ok:
+            continue
+        if intervals and intervals[-1].v_capsize == lo:
+            intervals[-1] = StableSpeedRange(intervals[-1].v_weave, float(hi))
+        else:
+            intervals.append(StableSpeedRange(float(lo), float(hi)))
+    return intervals
+
+
+def stable_speed_range(p: BenchmarkParameters) -> StableSpeedRange | None:
+    """The self-stable speed range ``(v_weave, v_capsize)`` [m/s], exactly.
+
+    Returns the lowest interval of :func:`stable_speed_intervals` (for the
+    bicycles of this book there is one), or ``None`` if the bicycle has no
+    self-stable speed at all. ``v_capsize`` is ``inf`` if the bicycle is
+    stable at every speed above ``v_weave``.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> vw, vc = stable_speed_range(benchmark())
+    >>> round(vw, 10), round(vc, 10)
+    (4.2923825363, 6.0242620154)
+    >>> stable_speed_range(benchmark().replace(c=-0.08)) is None
+    True
+    """
+    intervals = stable_speed_intervals(p)
+    return intervals[0] if intervals else None

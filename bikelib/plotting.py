@@ -1,0 +1,185 @@
+"""Figures of the book: a consistent style and a drawing of the bicycle.
+
+Plot helpers take ``ax=None`` (a new figure then), return the axes, never call
+``plt.show()`` and do not change matplotlib's global state: the book style is
+applied only inside ``with bikelib.plotting.style():``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+
+from .model import intermediate_quantities
+from .parameters import BenchmarkParameters
+
+__all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS"]
+
+#: rcParams of the book's figures (legible at the page width).
+STYLE: dict[str, Any] = {
+    "figure.figsize": (7.0, 4.0),
+    "figure.dpi": 100,
+    "savefig.dpi": 100,
+    "font.size": 11,
+    "axes.titlesize": 12,
+    "axes.labelsize": 11,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "legend.frameon": False,
+    "lines.linewidth": 1.8,
+}
+
+#: One colour per mode, used by every eigenvalue figure.
+MODE_COLORS = {"weave": "tab:red", "capsize": "tab:blue", "caster": "tab:green"}
+
+
+@contextlib.contextmanager
+def style() -> Iterator[None]:
+    """Apply the book style inside a ``with`` block only.
+
+    >>> import matplotlib as mpl
+    >>> before = mpl.rcParams["axes.grid"]
+    >>> with style():
+    ...     inside = mpl.rcParams["axes.grid"]
+    >>> inside, mpl.rcParams["axes.grid"] == before
+    (True, True)
+    """
+    import matplotlib.pyplot as plt
+
+    with plt.rc_context(STYLE):
+        yield
+
+
+def _new_axes(ax: Any) -> Any:
+    """The given axes, or the axes of a new figure."""
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, ax = plt.subplots()
+    return ax
+
+
+def bicycle_geometry(p: BenchmarkParameters) -> dict[str, np.ndarray]:
+    """Side-view points of the bicycle in the upright reference configuration.
+
+    Coordinates are ``(x, height)`` [m]: x forward from the rear contact
+    point, height up from the ground (the benchmark's z points down, so
+    ``height = -z``).
+
+    Returns
+    -------
+    dict
+        ``rear_contact``, ``front_contact``, ``rear_hub``, ``front_hub``, the
+        ground point of the steer axis ``axis_ground`` (a trail ``c`` ahead of
+        the front contact), ``axis_top`` (a point high on the steer axis),
+        ``steer_dir`` (unit vector up the axis), the centres of mass
+        ``com_B``, ``com_H``, ``com_A`` (front assembly) and ``com_T`` (whole
+        bicycle).
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> geo = bicycle_geometry(benchmark())
+    >>> geo["axis_ground"].round(3).tolist(), geo["com_B"].tolist()
+    ([1.1, 0.0], [0.3, 0.9])
+    """
+    q = intermediate_quantities(p)
+    steer_dir = np.array([-np.sin(p.lam), np.cos(p.lam)])
+    axis_ground = np.array([p.w + p.c, 0.0])
+    return {
+        "rear_contact": np.array([0.0, 0.0]),
+        "front_contact": np.array([p.w, 0.0]),
+        "rear_hub": np.array([0.0, p.rR]),
+        "front_hub": np.array([p.w, p.rF]),
+        "axis_ground": axis_ground,
+        "axis_top": axis_ground + 1.3 * max(p.rF, -p.zH, 0.5) / np.cos(p.lam) * steer_dir,
+        "steer_dir": steer_dir,
+        "com_B": np.array([p.xB, -p.zB]),
+        "com_H": np.array([p.xH, -p.zH]),
+        "com_A": np.array([float(q["xA"]), -float(q["zA"])]),
+        "com_T": np.array([float(q["xT"]), -float(q["zT"])]),
+    }
+
+
+def _com_marker(ax: Any, xy: np.ndarray, label: str, color: str) -> None:
+    """The quartered-disc symbol for a centre of mass, with a label."""
+    from matplotlib.patches import Wedge
+
+    r = 0.035
+    for k in range(4):
+        ax.add_patch(Wedge(xy, r, 90 * k, 90 * (k + 1),
+                           facecolor=color if k % 2 == 0 else "white",
+                           edgecolor=color, lw=1, zorder=5))
+    ax.annotate(label, xy, xytext=(8, 6), textcoords="offset points", color=color)
+
+
+def draw_bicycle(p: BenchmarkParameters, ax: Any = None, annotate: bool = True) -> Any:
+    """Draw the bicycle to scale from its parameters (side view).
+
+    Wheels, rear frame, front fork along the steer axis (tilted by ``lam``
+    from the vertical), the centres of mass of the rear frame B, the front
+    frame H and the wheels, and, with ``annotate``, the wheelbase ``w``, the
+    trail ``c`` and the angle ``lam``.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    ax
+        Axes to draw into; a new figure if ``None``.
+    annotate
+        Draw the dimension lines of ``w``, ``c`` and ``lam``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    from matplotlib.patches import Arc, Circle
+
+    ax = _new_axes(ax)
+    geo = bicycle_geometry(p)
+    for hub, r in ((geo["rear_hub"], p.rR), (geo["front_hub"], p.rF)):
+        ax.add_patch(Circle(hub, r, fill=False, lw=2, color="0.25"))
+        ax.plot(*hub, "o", color="0.25", ms=3)
+    # steer axis (dash-dot) from the ground to above the fork
+    axis = np.array([geo["axis_ground"], geo["axis_top"]])
+    ax.plot(axis[:, 0], axis[:, 1], "-.", color="0.5", lw=1, label="steer axis")
+    # the fork: from the front hub to the steer axis, then up the axis
+    u = geo["steer_dir"]
+    along = np.dot(geo["front_hub"] - geo["axis_ground"], u)
+    foot = geo["axis_ground"] + along * u
+    head_bottom = geo["axis_ground"] + (along + 0.25) * u
+    head_top = geo["axis_ground"] + (along + 0.45) * u
+    fork = np.array([geo["front_hub"], foot, head_top])
+    ax.plot(fork[:, 0], fork[:, 1], color="tab:orange", lw=3, label="front frame H")
+    frame = np.array([geo["rear_hub"], head_bottom, geo["com_B"], geo["rear_hub"]])
+    ax.plot(frame[:, 0], frame[:, 1], color="tab:purple", lw=3, label="rear frame B")
+    ax.plot([-0.15, p.w + p.c + 0.3], [0, 0], color="k", lw=1)
+    _com_marker(ax, geo["com_B"], "B", "tab:purple")
+    _com_marker(ax, geo["com_H"], "H", "tab:orange")
+    _com_marker(ax, geo["rear_hub"], "R", "0.25")
+    _com_marker(ax, geo["front_hub"], "F", "0.25")
+    if annotate:
+        y = -0.1
+        ax.annotate("", (0, y), (p.w, y), arrowprops={"arrowstyle": "<->", "lw": 1})
+        ax.text(p.w / 2, y - 0.02, "$w$", ha="center", va="top")
+        y = -0.05
+        ax.annotate("", (p.w, y), (p.w + p.c, y), arrowprops={"arrowstyle": "<->", "lw": 1})
+        ax.text(p.w + p.c / 2, y - 0.02, "$c$", ha="center", va="top")
+        top = geo["axis_ground"] + 0.6 * u
+        ax.plot([geo["axis_ground"][0]] * 2, [0, 0.6 * np.cos(p.lam) + 0.05], ":", color="0.5", lw=1)
+        ax.add_patch(Arc(geo["axis_ground"], 0.8, 0.8, theta1=90, theta2=90 + np.degrees(p.lam), lw=1))
+        ax.text(top[0] + 0.03, 0.45, r"$\lambda$", ha="center")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x, forward from the rear contact [m]")
+    ax.set_ylabel("height [m]")
+    ax.set_xlim(-0.5, p.w + p.c + 0.5)
+    ax.set_ylim(-0.25, max(-p.zB, geo["axis_top"][1]) + 0.25)
+    ax.legend(loc="upper right")
+    return ax
