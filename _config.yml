@@ -4,7 +4,7 @@ author: The bikelib authors, after A. de Carvalho Dias (IME-USP)
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [.venv, _build, "**.ipynb_checkpoints", README.md, tests, benchmarks]
+exclude_patterns: [.venv, _build, "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, tests, benchmarks]
 
 execute:
   # Every notebook is executed by the build; results are cached in
@@ -39,6 +39,7 @@ sphinx:
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
+    - sphinx_exercise
   config:
     # a failing cell fails the build
     nb_execution_raise_on_error: true
