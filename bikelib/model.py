@@ -16,7 +16,7 @@ symbols (see ``bikelib.symbolic``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -51,7 +51,8 @@ QUANTITY_NAMES = (
 
 
 def intermediate_quantities(
-    p: Any, sin: Callable[[Any], Any] = np.sin, cos: Callable[[Any], Any] = np.cos
+    p: Any, sin: Callable[[Any], Any] = np.sin, cos: Callable[[Any], Any] = np.cos,
+    *, overrides: Mapping[str, Callable[[Any, dict[str, Any]], Any]] | None = None,
 ) -> dict[str, Any]:
     r"""The intermediate quantities of the benchmark's Appendix A.
 
@@ -71,6 +72,12 @@ def intermediate_quantities(
     sin, cos
         The sine and cosine to use: ``numpy.sin`` for numbers and arrays,
         ``sympy.sin`` for symbols.
+    overrides
+        Keyword only, for studying *other* formulas (such as a misprint, see
+        :mod:`bikelib.thesis`): ``{name: f}`` replaces quantity ``name`` by
+        ``f(p, q)``, where ``q`` holds the quantities computed before it; every
+        later quantity is then computed from the replaced value. ``None`` (the
+        default) is the benchmark.
 
     Returns
     -------
@@ -79,39 +86,63 @@ def intermediate_quantities(
         (masses [kg], lengths [m], inertias [kg m^2], ``mu`` [-], ``S*``
         [kg m]).
 
+    Raises
+    ------
+    ValueError
+        If ``overrides`` names a quantity that does not exist.
+
     Examples
     --------
     >>> from bikelib import benchmark
     >>> q = intermediate_quantities(benchmark())
     >>> float(q["mT"]), round(float(q["zT"]), 12)
     (94.0, -0.861170212766)
+
+    Replacing ``mA`` changes ``xA`` and everything after it:
+
+    >>> q2 = intermediate_quantities(benchmark(), overrides={"mA": lambda p, q: 14.0})
+    >>> float(q2["xA"]) == (0.9 * 4.0 + 1.02 * 3.0) / 14.0
+    True
     """
-    mT = p.mR + p.mB + p.mH + p.mF
-    xT = (p.xB * p.mB + p.xH * p.mH + p.w * p.mF) / mT
-    zT = (-p.rR * p.mR + p.zB * p.mB + p.zH * p.mH - p.rF * p.mF) / mT
-    ITxx = (p.IRxx + p.IBxx + p.IHxx + p.IFxx
-            + p.mR * p.rR**2 + p.mB * p.zB**2 + p.mH * p.zH**2 + p.mF * p.rF**2)
-    ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * p.w * p.rF
+    unknown = sorted(set(overrides or {}) - set(QUANTITY_NAMES))
+    if unknown:
+        raise ValueError(
+            f"overrides = {unknown!r}: not intermediate quantities; "
+            f"expected some of {', '.join(QUANTITY_NAMES)}"
+        )
+    replace = dict(overrides or {})
+    q: dict[str, Any] = {}
+
+    def let(name: str, value: Any) -> Any:
+        """Record one quantity, or its replacement, in order."""
+        q[name] = replace[name](p, dict(q)) if name in replace else value
+        return q[name]
+
+    mT = let("mT", p.mR + p.mB + p.mH + p.mF)
+    xT = let("xT", (p.xB * p.mB + p.xH * p.mH + p.w * p.mF) / mT)
+    zT = let("zT", (-p.rR * p.mR + p.zB * p.mB + p.zH * p.mH - p.rF * p.mF) / mT)
+    ITxx = let("ITxx", (p.IRxx + p.IBxx + p.IHxx + p.IFxx
+                + p.mR * p.rR**2 + p.mB * p.zB**2 + p.mH * p.zH**2 + p.mF * p.rF**2))
+    ITxz = let("ITxz", p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * p.w * p.rF)
     IRzz, IFzz = p.IRxx, p.IFxx  # the wheels are axisymmetric
-    ITzz = IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB**2 + p.mH * p.xH**2 + p.mF * p.w**2
-    mA = p.mH + p.mF
-    xA = (p.xH * p.mH + p.w * p.mF) / mA
-    zA = (p.zH * p.mH - p.rF * p.mF) / mA
-    IAxx = p.IHxx + p.IFxx + p.mH * (p.zH - zA) ** 2 + p.mF * (p.rF + zA) ** 2
-    IAxz = p.IHxz - p.mH * (p.xH - xA) * (p.zH - zA) + p.mF * (p.w - xA) * (p.rF + zA)
-    IAzz = p.IHzz + IFzz + p.mH * (p.xH - xA) ** 2 + p.mF * (p.w - xA) ** 2
+    ITzz = let("ITzz", IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB**2 + p.mH * p.xH**2 + p.mF * p.w**2)
+    mA = let("mA", p.mH + p.mF)
+    xA = let("xA", (p.xH * p.mH + p.w * p.mF) / mA)
+    zA = let("zA", (p.zH * p.mH - p.rF * p.mF) / mA)
+    IAxx = let("IAxx", p.IHxx + p.IFxx + p.mH * (p.zH - zA) ** 2 + p.mF * (p.rF + zA) ** 2)
+    IAxz = let("IAxz", p.IHxz - p.mH * (p.xH - xA) * (p.zH - zA) + p.mF * (p.w - xA) * (p.rF + zA))
+    IAzz = let("IAzz", p.IHzz + IFzz + p.mH * (p.xH - xA) ** 2 + p.mF * (p.w - xA) ** 2)
     sl, cl = sin(p.lam), cos(p.lam)
-    uA = (xA - p.w - p.c) * cl - zA * sl
-    IAll = mA * uA**2 + IAxx * sl**2 + 2 * IAxz * sl * cl + IAzz * cl**2
-    IAlx = -mA * uA * zA + IAxx * sl + IAxz * cl
-    IAlz = mA * uA * xA + IAxz * sl + IAzz * cl
-    mu = p.c / p.w * cl
-    SR = p.IRyy / p.rR
-    SF = p.IFyy / p.rF
-    ST = SR + SF
-    SA = mA * uA + mu * mT * xT
-    values = locals()
-    return {name: values[name] for name in QUANTITY_NAMES}
+    uA = let("uA", (xA - p.w - p.c) * cl - zA * sl)
+    IAll = let("IAll", mA * uA**2 + IAxx * sl**2 + 2 * IAxz * sl * cl + IAzz * cl**2)
+    IAlx = let("IAlx", -mA * uA * zA + IAxx * sl + IAxz * cl)
+    IAlz = let("IAlz", mA * uA * xA + IAxz * sl + IAzz * cl)
+    mu = let("mu", p.c / p.w * cl)
+    SR = let("SR", p.IRyy / p.rR)
+    SF = let("SF", p.IFyy / p.rF)
+    ST = let("ST", SR + SF)
+    SA = let("SA", mA * uA + mu * mT * xT)
+    return q
 
 
 def matrix_entries(
