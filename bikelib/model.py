@@ -146,11 +146,13 @@ def intermediate_quantities(
 
 
 def matrix_entries(
-    p: Any, sin: Callable[[Any], Any] = np.sin, cos: Callable[[Any], Any] = np.cos
+    p: Any, sin: Callable[[Any], Any] = np.sin, cos: Callable[[Any], Any] = np.cos,
+    *, overrides: Mapping[str, Callable[[Any, dict[str, Any]], Any]] | None = None,
 ) -> dict[str, tuple[tuple[Any, Any], tuple[Any, Any]]]:
     r"""Entries of :math:`M, C_1, K_0, K_2` as nested tuples (benchmark App. A).
 
-    Same arguments as :func:`intermediate_quantities`; the result is a dict
+    Same arguments as :func:`intermediate_quantities` (``overrides`` are
+    passed on to it); the result is a dict
     ``{"M": ((Mpp, Mpd), (Mdp, Mdd)), "C1": ..., "K0": ..., "K2": ...}``.
     Units: M [kg m^2], C1 [kg m^2/s per m/s = kg m], K0 [kg m] (times g gives
     N m/rad), K2 [kg] (times v^2 gives N m/rad).
@@ -162,7 +164,7 @@ def matrix_entries(
     >>> round(float(e["M"][0][0]), 8)
     80.81722
     """
-    q = intermediate_quantities(p, sin, cos)
+    q = intermediate_quantities(p, sin, cos, overrides=overrides)
     sl, cl = sin(p.lam), cos(p.lam)
     mu, ST, SF, SA = q["mu"], q["ST"], q["SF"], q["SA"]
     mTzT = q["mT"] * q["zT"]
