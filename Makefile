@@ -8,13 +8,23 @@ STAMP  := $(VENV)/.installed
 export PATH := $(abspath $(BIN)):$(PATH)
 export MPLBACKEND := Agg
 
-.PHONY: book test bench clean help
+# MathJax 3 is served by the site itself (offline reading): installed from the
+# npm registry, pinned, into _mathjax/ (ignored by git, never committed); only
+# the parts the pages load are copied to _mathjax/site/mathjax, which
+# _config.yml adds to html_static_path.
+MATHJAX_VERSION := 3.2.2
+MATHJAX_DIR     := _mathjax
+MATHJAX_STAMP   := $(MATHJAX_DIR)/.installed-$(MATHJAX_VERSION)
+MATHJAX_PARTS   := tex-mml-chtml.js input/tex/extensions output/chtml/fonts/woff-v2 ui a11y
+
+.PHONY: book test bench clean help mathjax
 
 help:
 	@echo "make book   build the HTML site into _build/html (warnings are errors)"
 	@echo "make test   unit tests, doctests and every notebook of _toc.yml (nbval)"
 	@echo "make bench  timings of the library's hot paths"
 	@echo "make clean  remove _build (keeps .venv)"
+	@echo "make mathjax  install the site's own copy of MathJax (done by make book)"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -24,7 +34,17 @@ $(STAMP): requirements.txt pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -r requirements.txt
 	touch $(STAMP)
 
-book: $(STAMP)
+$(MATHJAX_STAMP):
+	rm -rf $(MATHJAX_DIR)
+	npm install --no-save --no-package-lock --no-audit --no-fund --prefix $(MATHJAX_DIR)/npm mathjax@$(MATHJAX_VERSION)
+	mkdir -p $(MATHJAX_DIR)/site/mathjax
+	cd $(MATHJAX_DIR)/npm/node_modules/mathjax/es5 && cp -r --parents $(MATHJAX_PARTS) $(abspath $(MATHJAX_DIR))/site/mathjax/
+	cp $(MATHJAX_DIR)/npm/node_modules/mathjax/LICENSE $(MATHJAX_DIR)/site/mathjax/
+	touch $@
+
+mathjax: $(MATHJAX_STAMP)
+
+book: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
 test: $(STAMP)

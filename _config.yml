@@ -4,7 +4,7 @@ author: The bikelib authors, after A. de Carvalho Dias (IME-USP)
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [.venv, _build, "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, tests, benchmarks]
+exclude_patterns: [.venv, _build, _mathjax, "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, tests, benchmarks]
 
 execute:
   # Every notebook is executed by the build; results are cached in
@@ -36,6 +36,9 @@ launch_buttons:
   thebe: false
 
 sphinx:
+  # book/_ext/offline_site.py: local MathJax check, inline figures, no source maps
+  local_extensions:
+    offline_site: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
@@ -54,6 +57,14 @@ sphinx:
       - ["py:class", "(numpy|np|collections\\.abc|control|matplotlib|sympy)\\..*"]
     autodoc_typehints: description
     napoleon_use_rtype: false
+    # Offline site: MathJax is served from the site itself (`make mathjax`,
+    # run by `make book`, installs it from npm into _mathjax/site/mathjax),
+    # never from a CDN. The path is relative to _static/.
+    html_static_path: [_mathjax/site]
+    mathjax_path: mathjax/tex-mml-chtml.js
+    # No widget manager or require.js from CDNs: readers of the static site
+    # see static figures.
+    nb_ipywidgets_js: {}
     mathjax3_config:
       tex:
         macros:

@@ -1,0 +1,61 @@
+"""Sphinx extension of the book's site: served offline, with real figures.
+
+Registered in ``_config.yml`` (``sphinx.local_extensions``). It
+
+- stops the build early, with the command to run, when the site's own copy
+  of MathJax (``make mathjax``) is missing, instead of a bare warning about
+  ``html_static_path``;
+- lets the notebooks' kernels use matplotlib's inline backend: an inherited
+  ``MPLBACKEND=Agg`` (handy for tests) would make a figure render as the text
+  ``<Figure size ... with 1 Axes>`` instead of an image;
+- removes the themes' JavaScript/CSS source maps (``*.map``, a third of the
+  site's size) from the HTML output: readers never load them.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from sphinx.application import Sphinx
+from sphinx.config import Config
+from sphinx.errors import ConfigError
+
+INLINE_BACKEND = "module://matplotlib_inline.backend_inline"
+
+
+def check_mathjax(app: Sphinx, config: Config) -> None:
+    """Fail with a clear message if ``mathjax_path`` is not a local file."""
+    path = config.mathjax_path
+    if "://" in path or path.startswith("//"):
+        raise ConfigError(f"mathjax_path = {path!r}: the site must serve MathJax itself, "
+                          "not from the web")
+    candidates = [Path(app.confdir, d, path) for d in config.html_static_path]
+    if not any(c.is_file() for c in candidates):
+        raise ConfigError(
+            f"mathjax_path = {path!r} is not in html_static_path "
+            f"{list(config.html_static_path)}: run `make mathjax` (make book does it) "
+            "to install the site's own copy of MathJax from npm")
+
+
+def inline_figures(app: Sphinx, config: Config) -> None:
+    """Drop a non-inline ``MPLBACKEND`` so that kernels render figures as images."""
+    backend = os.environ.get("MPLBACKEND")
+    if backend is not None and backend != INLINE_BACKEND:
+        del os.environ["MPLBACKEND"]
+
+
+def drop_source_maps(app: Sphinx, exception: Exception | None) -> None:
+    """Delete ``*.map`` files from the HTML output's ``_static``."""
+    if exception is not None or app.builder.format != "html":
+        return
+    for path in Path(app.outdir, "_static").rglob("*.map"):
+        path.unlink()
+
+
+def setup(app: Sphinx) -> dict[str, Any]:
+    app.connect("config-inited", check_mathjax)
+    app.connect("config-inited", inline_figures)
+    app.connect("build-finished", drop_source_maps)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
