@@ -251,7 +251,11 @@ def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarr
     -------
     A, B : numpy.ndarray
         Shapes ``(4, 4)`` and ``(4, 2)`` for a scalar speed, ``(n, 4, 4)`` and
-        ``(n, 4, 2)`` for an array, computed in one batched step.
+        ``(n, 4, 2)`` for an array, computed in one batched step. For a batch
+        of bicycles (``p`` with array attributes of shape ``S``, see
+        :func:`canonical_matrices`) the leading shape is
+        ``numpy.broadcast_shapes((n,), S)``, e.g. ``(m, 1)`` bicycles times
+        ``n`` speeds give ``(m, n, 4, 4)``.
 
     Examples
     --------
@@ -264,11 +268,12 @@ def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarr
     M, C1, K0, K2 = canonical_matrices(p)
     Minv = np.linalg.inv(M)
     vv = speeds[..., None, None]
-    A = np.zeros(speeds.shape + (4, 4))
+    batch = np.broadcast_shapes(speeds.shape, M.shape[:-2])  # speeds x bicycles
+    A = np.zeros(batch + (4, 4))
     A[..., 0, 2] = A[..., 1, 3] = 1.0
     A[..., 2:, :2] = -Minv @ (p.g * K0 + vv**2 * K2)
     A[..., 2:, 2:] = -vv * (Minv @ C1)
-    B = np.zeros(speeds.shape + (4, 2))
+    B = np.zeros(batch + (4, 2))
     B[..., 2:, :] = Minv
     return A, B
 
@@ -331,9 +336,10 @@ def eigenvalues(p: BenchmarkParameters, speeds: Any) -> np.ndarray:
     return np.take_along_axis(ev, order, axis=-1)
 
 
-def _mixdet(X: np.ndarray, Y: np.ndarray) -> float:
-    """The mixed term of det(X + Y) - det X - det Y for 2x2 matrices."""
-    return X[0, 0] * Y[1, 1] + X[1, 1] * Y[0, 0] - X[0, 1] * Y[1, 0] - X[1, 0] * Y[0, 1]
+def _mixdet(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """The mixed term of det(X + Y) - det X - det Y for (stacks of) 2x2 matrices."""
+    return (X[..., 0, 0] * Y[..., 1, 1] + X[..., 1, 1] * Y[..., 0, 0]
+            - X[..., 0, 1] * Y[..., 1, 0] - X[..., 1, 0] * Y[..., 0, 1])
 
 
 def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
@@ -342,7 +348,8 @@ def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Array ``a`` of shape ``(5, 5)`` with ``a[k, j]`` the coefficient of
+        Array ``a`` of shape ``(5, 5)`` (``S + (5, 5)`` for a batch of
+        bicycles of shape ``S``) with ``a[k, j]`` the coefficient of
         :math:`s^k v^j` [kg^2 m^4 times the units of s^-k v^-j]. Each
         coefficient of the quartic in s is a polynomial in v; only the powers
         with ``k + j`` even occur.
@@ -357,16 +364,16 @@ def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
     M, C1, K0, K2 = canonical_matrices(p)
     g = p.g
     det = np.linalg.det
-    a = np.zeros((5, 5))
-    a[4, 0] = det(M)
-    a[3, 1] = _mixdet(M, C1)
-    a[2, 0] = g * _mixdet(M, K0)
-    a[2, 2] = _mixdet(M, K2) + det(C1)
-    a[1, 1] = g * _mixdet(C1, K0)
-    a[1, 3] = _mixdet(C1, K2)
-    a[0, 0] = g**2 * det(K0)
-    a[0, 2] = g * _mixdet(K0, K2)
-    a[0, 4] = det(K2)
+    a = np.zeros(M.shape[:-2] + (5, 5))
+    a[..., 4, 0] = det(M)
+    a[..., 3, 1] = _mixdet(M, C1)
+    a[..., 2, 0] = g * _mixdet(M, K0)
+    a[..., 2, 2] = _mixdet(M, K2) + det(C1)
+    a[..., 1, 1] = g * _mixdet(C1, K0)
+    a[..., 1, 3] = _mixdet(C1, K2)
+    a[..., 0, 0] = g**2 * det(K0)
+    a[..., 0, 2] = g * _mixdet(K0, K2)
+    a[..., 0, 4] = det(K2)
     return a
 
 
