@@ -16,7 +16,7 @@ import numpy as np
 from .model import intermediate_quantities
 from .parameters import BenchmarkParameters
 
-__all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS"]
+__all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS", "plot_manoeuvre"]
 
 #: rcParams of the book's figures (legible at the page width).
 STYLE: dict[str, Any] = {
@@ -183,3 +183,53 @@ def draw_bicycle(p: BenchmarkParameters, ax: Any = None, annotate: bool = True) 
     ax.set_ylim(-0.25, max(-p.zB, geo["axis_top"][1]) + 0.25)
     ax.legend(loc="upper right")
     return ax
+
+
+def plot_manoeuvre(
+    t: np.ndarray, x: np.ndarray, u: np.ndarray, v: float,
+    axes: Any = None, label: str | None = None, reference: np.ndarray | None = None,
+) -> Any:
+    """Roll and steer angle, steer torque and a bird's-eye view of a manoeuvre.
+
+    Parameters
+    ----------
+    t, x, u
+        Times [s], states ``(len(t), k)`` in the order of
+        ``bikelib.manoeuvres.PATH_STATE_NAMES`` (the bird's-eye view needs
+        ``k = 6``) and steer torque ``(len(t),)`` or ``(len(t), 1)`` [N m],
+        as returned by ``bikelib.manoeuvres.simulate``.
+    v
+        Forward speed [m/s]; the rear contact point travels ``x = v t``.
+    axes
+        Four axes (roll, steer, torque, path); a new 2x2 figure if ``None``.
+    label
+        Legend label of this run (to overlay several runs on the same axes).
+    reference
+        Reference lateral position ``(len(t),)`` [m], drawn dashed.
+
+    Returns
+    -------
+    numpy.ndarray
+        The four axes.
+    """
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(2, 2, figsize=(8.0, 5.5), constrained_layout=True)
+    axes = np.asarray(axes).ravel()
+    line = axes[0].plot(t, np.degrees(x[:, 0]), label=label)[0]
+    axes[1].plot(t, np.degrees(x[:, 1]), color=line.get_color())
+    axes[2].plot(t, np.ravel(u), color=line.get_color())
+    if x.shape[1] >= 6:
+        axes[3].plot(v * t, x[:, 5], color=line.get_color())
+    if reference is not None:
+        axes[3].plot(v * t, reference, "--", color="0.5", lw=1)
+    for ax, ylabel in zip(axes, ("roll angle [deg]", "steer angle [deg]",
+                                 "steer torque [N m]", "lateral position y [m]")):
+        ax.set_ylabel(ylabel)
+    for ax in axes[:3]:
+        ax.set_xlabel("time [s]")
+    axes[3].set_xlabel("forward position x [m]")
+    if label is not None:
+        axes[0].legend()
+    return axes
