@@ -24,6 +24,7 @@ help:
 	@echo "make test   unit tests, doctests and every notebook of _toc.yml (nbval)"
 	@echo "make bench  timings of the library's hot paths"
 	@echo "make clean  remove _build (keeps .venv)"
+	@echo "make student  the student edition (no solutions) into _build/student/_build/html"
 	@echo "make mathjax  install the site's own copy of MathJax (done by make book)"
 
 $(BIN)/python:
@@ -55,3 +56,9 @@ bench: $(STAMP)
 
 clean:
 	rm -rf _build
+
+# The student edition: a copy of the sources without solutions in
+# _build/student-src, built like the book and searched for leaked solutions.
+.PHONY: student
+student: $(STAMP) $(MATHJAX_STAMP)
+	$(BIN)/python scripts/student_edition.py

@@ -7,7 +7,8 @@ and their answer and is told "correct" or "not yet", with the hint, but never
 the expected value.
 
 The answers live in one module per chapter (``bikelib.exercises.<chapter>``),
-found automatically.
+found automatically. A label can be registered once only, so two chapters
+cannot silently claim the same exercise.
 
 >>> register_answer("ex-demo-total-mass", lambda: 94.0, rtol=1e-3,
 ...                 hint="add the four masses", unit="kg")  # doctest: +ELLIPSIS
@@ -42,6 +43,11 @@ class _Answer:
     hint: str
     unit: str
 
+    @property
+    def origin(self) -> str:
+        """``module.qualname`` of the function that computes the answer."""
+        return f"{getattr(self.compute, '__module__', '?')}.{getattr(self.compute, '__qualname__', '?')}"
+
 
 _REGISTRY: dict[str, _Answer] = {}
 _loaded = False
@@ -66,12 +72,39 @@ def register_answer(
         What to tell a student whose answer is wrong (no answer in it).
     unit
         The unit of the answer, e.g. ``"m/s"``.
+
+    Returns
+    -------
+    Callable
+        ``compute`` itself, so that the decorator form keeps the function.
+
+    Raises
+    ------
+    ValueError
+        If the label does not start with ``ex-``, is already registered by
+        another function, the tolerances are negative or both zero, ``compute``
+        is not callable or the hint is empty.
+
+    Examples
+    --------
+    >>> register_answer("demo", lambda: 1.0, hint="h")
+    Traceback (most recent call last):
+    ...
+    ValueError: label = 'demo': exercise labels start with 'ex-'
     """
-    if not label.startswith("ex-"):
+    if not isinstance(label, str) or not label.startswith("ex-"):
         raise ValueError(f"label = {label!r}: exercise labels start with 'ex-'")
-    if rtol < 0 or atol < 0 or (rtol == 0 and atol == 0):
+    if not callable(compute):
+        raise ValueError(f"compute = {compute!r}: must be a function of no arguments")
+    if not (rtol >= 0 and atol >= 0) or (rtol == 0 and atol == 0):
         raise ValueError(f"rtol = {rtol!r}, atol = {atol!r}: need rtol >= 0, atol >= 0, not both 0")
-    _REGISTRY[label] = _Answer(compute, rtol, atol, hint, unit)
+    if not isinstance(hint, str) or not hint.strip():
+        raise ValueError(f"hint = {hint!r}: a wrong answer needs a hint (a non-empty string)")
+    entry = _Answer(compute, rtol, atol, hint.strip().rstrip("."), unit)
+    old = _REGISTRY.get(label)
+    if old is not None and old.origin != entry.origin:  # a re-import may register again
+        raise ValueError(f"label = {label!r}: already registered by {old.origin}, not again by {entry.origin}")
+    _REGISTRY[label] = entry
     return compute
 
 
@@ -93,20 +126,51 @@ def _load_chapters() -> None:
 
 
 def labels() -> list[str]:
-    """Labels of all exercises that :func:`check` knows, sorted."""
+    """Labels of all exercises that :func:`check` knows, sorted.
+
+    >>> all(label.startswith("ex-") for label in labels())
+    True
+    """
     _load_chapters()
     return sorted(_REGISTRY)
 
 
-def _fmt(value: Any, unit: str) -> str:
-    text = np.array2string(np.asarray(value), precision=6) if np.ndim(value) else f"{value:.6g}"
+def _fmt(value: np.ndarray, unit: str) -> str:
+    """A student's answer as text, e.g. ``"4.29 m/s"`` (never the expected one)."""
+    text = np.array2string(value, precision=6) if value.ndim else f"{value.item():.6g}"
     return f"{text} {unit}".strip()
+
+
+def _as_numbers(value: Any, label: str, kind: type) -> np.ndarray:
+    """``value`` as an array of ``kind`` (float or complex), or a ValueError."""
+    if isinstance(value, (str, bytes, bool, np.bool_)):
+        raise ValueError(f"value = {value!r}: the answer to {label} is a number or an array of numbers")
+    try:
+        return np.asarray(value, dtype=kind)
+    except (TypeError, ValueError):
+        raise ValueError(f"value = {value!r}: the answer to {label} is a number or an array of numbers") from None
 
 
 def check(label: str, value: Any) -> bool:
     """Tell a student whether ``value`` answers exercise ``label``; never reveal it.
 
-    Prints one line of feedback and returns ``True`` if correct.
+    Prints one line of feedback and returns ``True`` if correct. The
+    feedback repeats the student's value, the tolerance and, if the answer is
+    wrong, the exercise's hint; it never contains the expected value.
+
+    Parameters
+    ----------
+    label
+        The exercise's label, as in the book (``ex-...``).
+    value
+        The student's answer, a number or an array, in the unit the exercise
+        asks for. Complex answers (eigenvalues) are accepted where the
+        expected answer is complex.
+
+    Returns
+    -------
+    bool
+        Whether the answer is right within the exercise's tolerance.
 
     Raises
     ------
@@ -118,11 +182,10 @@ def check(label: str, value: Any) -> bool:
     if label not in _REGISTRY:
         raise ValueError(f"label = {label!r}: no such exercise; known: {', '.join(sorted(_REGISTRY))}")
     entry = _REGISTRY[label]
-    expected = np.asarray(entry.compute(), dtype=float)
-    try:
-        given = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"value = {value!r}: the answer to {label} is a number or an array of numbers") from None
+    expected = np.asarray(entry.compute())
+    kind = complex if np.iscomplexobj(expected) else float
+    expected = expected.astype(kind)
+    given = _as_numbers(value, label, kind)
     if given.shape != expected.shape:
         raise ValueError(
             f"value has shape {given.shape}: the answer to {label} has shape {expected.shape}"
@@ -130,7 +193,7 @@ def check(label: str, value: Any) -> bool:
     ok = bool(np.all(np.isfinite(given)) and np.allclose(given, expected, rtol=entry.rtol, atol=entry.atol))
     tol = f"{100 * entry.rtol:.2g} %" if entry.rtol else f"{entry.atol:g} {entry.unit}".strip()
     if ok:
-        print(f"Correct: {label} = {_fmt(value, entry.unit)} is right (within {tol}).")
+        print(f"Correct: {label} = {_fmt(given, entry.unit)} is right (within {tol}).")
     else:
-        print(f"Not yet: {_fmt(value, entry.unit)} for {label} is off by more than {tol}. Hint: {entry.hint}.")
+        print(f"Not yet: {_fmt(given, entry.unit)} for {label} is off by more than {tol}. Hint: {entry.hint}.")
     return ok

@@ -1,0 +1,127 @@
+"""bikelib.exercises: feedback without the answer, and a registry that matches the book."""
+
+import importlib.util
+import re
+import sys
+from pathlib import Path
+
+import nbformat
+import numpy as np
+import pytest
+
+from bikelib import benchmark, exercises, stable_speed_range
+from bikelib.exercises import _REGISTRY, check, register_answer
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture
+def demo():
+    """Two demo answers computed with bikelib, removed again after the test."""
+    register_answer("ex-test-weave-speed", lambda: stable_speed_range(benchmark()).v_weave,
+                    rtol=1e-3, hint="find where the weave eigenvalues cross the imaginary axis",
+                    unit="m/s")
+    register_answer("ex-test-eigs", lambda: np.array([1 + 2j, 1 - 2j]), atol=1e-6,
+                    hint="solve the characteristic equation")
+    yield stable_speed_range(benchmark()).v_weave
+    del _REGISTRY["ex-test-weave-speed"], _REGISTRY["ex-test-eigs"]
+
+
+def test_right_answer_is_accepted(demo, capsys):
+    assert check("ex-test-weave-speed", demo * (1 + 5e-4)) is True
+    out = capsys.readouterr().out
+    assert out.startswith("Correct: ex-test-weave-speed = ") and "within 0.1 %" in out
+
+
+def test_wrong_answer_gives_the_hint_and_never_the_value(demo, capsys):
+    assert check("ex-test-weave-speed", 5.0) is False
+    out = capsys.readouterr().out
+    assert out == ("Not yet: 5 m/s for ex-test-weave-speed is off by more than 0.1 %. "
+                   "Hint: find where the weave eigenvalues cross the imaginary axis.\n")
+    digits = set(re.findall(r"\d+(?:\.\d+)?", out))
+    for shown in (f"{demo:.6g}", f"{demo:.4g}", f"{demo:.3g}", f"{demo:.2f}", f"{demo:.1f}"):
+        assert shown not in digits
+
+
+def test_non_finite_answers_are_wrong(demo, capsys):
+    assert check("ex-test-weave-speed", float("nan")) is False
+    assert check("ex-test-weave-speed", np.inf) is False
+
+
+def test_complex_answers(demo, capsys):
+    assert check("ex-test-eigs", [1 + 2j, 1 - 2j]) is True
+    assert check("ex-test-eigs", [1 + 2j, 1 + 2j]) is False
+
+
+def test_bad_input_is_refused_by_name(demo):
+    with pytest.raises(ValueError, match=r"value has shape \(2,\): the answer to ex-test-weave-speed has shape \(\)"):
+        check("ex-test-weave-speed", [4.3, 6.0])
+    with pytest.raises(ValueError, match="value = 'four': the answer to ex-test-weave-speed is a number"):
+        check("ex-test-weave-speed", "four")
+    with pytest.raises(ValueError, match="value = True: the answer"):
+        check("ex-test-weave-speed", True)
+    with pytest.raises(ValueError, match="label = 'ex-nope': no such exercise; known: .*ex-test-weave-speed"):
+        check("ex-nope", 1.0)
+
+
+def test_registration_rules(demo):
+    with pytest.raises(ValueError, match="label = 'weave': exercise labels start with 'ex-'"):
+        register_answer("weave", lambda: 1.0, hint="h")
+    with pytest.raises(ValueError, match="rtol = 0, atol = 0.0: need"):
+        register_answer("ex-x", lambda: 1.0, rtol=0, hint="h")
+    with pytest.raises(ValueError, match="hint = '': a wrong answer needs a hint"):
+        register_answer("ex-x", lambda: 1.0, hint="")
+    with pytest.raises(ValueError, match="label = 'ex-test-weave-speed': already registered by"):
+        register_answer("ex-test-weave-speed", lambda: 2.0, hint="other")
+    assert "ex-x" not in _REGISTRY
+
+
+def test_every_registered_answer_has_a_compute_and_a_hint():
+    for label in exercises.labels():
+        entry = _REGISTRY[label]
+        value = np.asarray(entry.compute())
+        assert np.all(np.isfinite(value)), label
+        assert entry.hint and entry.unit is not None, label
+
+
+# -- the registry and the book agree ---------------------------------------------------
+def _tool():
+    spec = importlib.util.spec_from_file_location("student_edition", ROOT / "scripts" / "student_edition.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def _book():
+    """Exercise labels of the book, and the source of every solution cell."""
+    se = _tool()
+    labels, solutions = set(), []
+    for rel in se.book_files(ROOT):
+        if rel.suffix == ".ipynb":
+            nb = nbformat.read(ROOT / rel, as_version=4)
+            for cell in nb.cells:
+                if cell.cell_type == "markdown":
+                    labels.update(se.exercise_labels(cell.source))
+            solutions += [nb.cells[i].source for i in se.solution_cells(nb)]
+        elif rel.suffix == ".md":
+            text = (ROOT / rel).read_text()
+            labels.update(se.exercise_labels(text))
+            solutions += se.strip_markdown(text)[1]
+    return labels, "\n".join(solutions)
+
+
+def test_registered_labels_are_exercises_of_the_book():
+    labels, _ = _book()
+    missing = set(exercises.labels()) - labels
+    assert not missing, f"answers registered for exercises not in the book: {sorted(missing)}"
+
+
+def test_every_registered_answer_is_asserted_by_its_worked_solution():
+    """The solution's own value passes check(): registry and solution agree."""
+    _, solutions = _book()
+    asserted = set(re.findall(r"assert\s+(?:\w+\.)*check\(\s*[\"'](ex-[\w-]+)[\"']", solutions))
+    unasserted = set(exercises.labels()) - asserted
+    assert not unasserted, f"no solution cell asserts check(...) for {sorted(unasserted)}"
+    unknown = asserted - set(exercises.labels())
+    assert not unknown, f"solutions check exercises with no registered answer: {sorted(unknown)}"
