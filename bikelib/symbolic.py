@@ -7,6 +7,7 @@ floats, so the symbolic and the numeric matrices cannot drift apart.
 
 from __future__ import annotations
 
+import functools
 import types
 from typing import Any
 
@@ -15,7 +16,23 @@ import sympy as sm
 from .model import QUANTITY_NAMES, intermediate_quantities, matrix_entries
 from .parameters import PARAMETER_NAMES, BenchmarkParameters
 
-__all__ = ["parameter_symbols", "symbolic_quantities", "symbolic_matrices", "exact_benchmark_values"]
+__all__ = [
+    "parameter_symbols", "symbolic_quantities", "symbolic_matrices", "exact_benchmark_values",
+    "QUANTITY_LATEX", "quantity_symbols", "quantity_definitions", "matrices_in_quantities",
+    "exact_matrices", "is_symmetric", "vanishing_entries", "parameter_dependence",
+    "dependence_table",
+]
+
+#: LaTeX symbols of the intermediate quantities (keys: ``QUANTITY_NAMES``).
+QUANTITY_LATEX: dict[str, str] = {
+    "mT": "m_T", "xT": "x_T", "zT": "z_T",
+    "ITxx": "I_{Txx}", "ITxz": "I_{Txz}", "ITzz": "I_{Tzz}",
+    "mA": "m_A", "xA": "x_A", "zA": "z_A",
+    "IAxx": "I_{Axx}", "IAxz": "I_{Axz}", "IAzz": "I_{Azz}",
+    "uA": "u_A", "IAll": r"I_{A\lambda\lambda}", "IAlx": r"I_{A\lambda x}",
+    "IAlz": r"I_{A\lambda z}", "mu": r"\mu",
+    "SR": "S_R", "SF": "S_F", "ST": "S_T", "SA": "S_A",
+}
 
 
 def parameter_symbols() -> types.SimpleNamespace:
@@ -83,3 +100,159 @@ def exact_benchmark_values(p: Any = None) -> dict[sm.Symbol, sm.Expr]:
     subs = {getattr(p, k): sm.nsimplify(str(v)) for k, v in values.items() if k != "lam"}
     subs[p.lam] = sm.pi / 10
     return subs
+
+
+def quantity_symbols() -> dict[str, sm.Symbol]:
+    r"""One real SymPy symbol per intermediate quantity, printing as its LaTeX.
+
+    >>> sm.latex(quantity_symbols()["IAlz"])
+    'I_{A\\lambda z}'
+    """
+    return {name: sm.Symbol(QUANTITY_LATEX[name], real=True) for name in QUANTITY_NAMES}
+
+
+def quantity_definitions(p: Any = None) -> dict[str, sm.Expr]:
+    r"""Each intermediate quantity in terms of the parameters and the *earlier* quantities.
+
+    The form in which the benchmark's Appendix A (and the thesis' section 1.4)
+    writes them, e.g. :math:`x_A = (x_H m_H + w m_F)/m_A`. Obtained from
+    :func:`bikelib.model.intermediate_quantities` itself: quantity ``k`` is
+    evaluated with every other quantity replaced by its symbol (the
+    ``overrides`` of that function), so no formula is written twice.
+
+    >>> d = quantity_definitions()
+    >>> d["xA"]
+    (m_F*w + m_H*x_H)/m_A
+    >>> d["ST"]
+    S_F + S_R
+    """
+    p = parameter_symbols() if p is None else p
+    syms = quantity_symbols()
+    definitions = {}
+    for name in QUANTITY_NAMES:
+        others = {k: (lambda s: lambda p, q: s)(syms[k]) for k in QUANTITY_NAMES if k != name}
+        definitions[name] = intermediate_quantities(p, sm.sin, sm.cos, overrides=others)[name]
+    return definitions
+
+
+def matrices_in_quantities(p: Any = None) -> dict[str, sm.Matrix]:
+    r"""``M, C1, K0, K2`` in terms of the intermediate quantities' symbols.
+
+    >>> matrices_in_quantities()["K0"][0, 0]
+    m_T*z_T
+    """
+    p = parameter_symbols() if p is None else p
+    syms = quantity_symbols()
+    overrides = {k: (lambda s: lambda p, q: s)(syms[k]) for k in QUANTITY_NAMES}
+    entries = matrix_entries(p, sm.sin, sm.cos, overrides=overrides)
+    return {k: sm.Matrix(v) for k, v in entries.items()}
+
+
+def exact_matrices(digits: int = 30) -> dict[str, sm.Matrix]:
+    r"""The benchmark's ``M, C1, K0, K2`` evaluated to ``digits`` significant digits.
+
+    The symbolic matrices with the exact substitutions of
+    :func:`exact_benchmark_values` (rationals, :math:`\lambda = \pi/10`),
+    evaluated with SymPy's arbitrary precision: a reference more precise than
+    the 14 digits the benchmark publishes.
+
+    Parameters
+    ----------
+    digits
+        Significant digits, at least 15.
+
+    >>> exact_matrices(20)["K2"][0, 1]
+    76.597345895732221519
+    """
+    if not (isinstance(digits, int) and digits >= 15):
+        raise ValueError(f"digits = {digits!r}: must be an integer >= 15")
+    subs = exact_benchmark_values()
+    return {k: m.xreplace(subs).evalf(digits) for k, m in symbolic_matrices().items()}
+
+
+def is_symmetric(matrix: sm.Matrix) -> bool:
+    r"""Whether a square symbolic matrix is symmetric *identically* in its symbols.
+
+    An off-diagonal pair is equal if its difference is zero after SymPy's
+    automatic simplification, or after :func:`sympy.simplify` if it vanishes
+    at the benchmark; one exact nonzero value at the benchmark proves the
+    matrix is not symmetric.
+
+    >>> m = symbolic_matrices()
+    >>> is_symmetric(m["M"]), is_symmetric(m["C1"])
+    (True, False)
+    """
+    if not matrix.is_square:
+        raise ValueError(f"matrix has shape {matrix.shape}: must be square")
+    subs = exact_benchmark_values()
+    n = matrix.shape[0]
+    for i in range(n):
+        for j in range(i + 1, n):
+            diff = matrix[i, j] - matrix[j, i]
+            if diff == 0:
+                continue
+            if abs(diff.xreplace(subs).evalf(30)) > 1e-25:
+                return False
+            if sm.simplify(diff) != 0:
+                return False
+    return True
+
+
+def vanishing_entries(matrices: dict[str, sm.Matrix] | None = None) -> list[tuple[str, int, int]]:
+    r"""The entries ``(name, row, column)`` that are identically zero.
+
+    >>> vanishing_entries()
+    [('C1', 0, 0), ('K2', 0, 0), ('K2', 1, 0)]
+    """
+    matrices = symbolic_matrices() if matrices is None else matrices
+    return [(k, i, j) for k, m in matrices.items()
+            for i in range(m.rows) for j in range(m.cols) if m[i, j] == 0]
+
+
+@functools.lru_cache(maxsize=4)
+def _benchmark_floats(symbols: tuple[sm.Symbol, ...]) -> dict[sm.Symbol, sm.Float]:
+    """The benchmark's values as 30-digit floats, keyed by the given parameter symbols."""
+    p = types.SimpleNamespace(**dict(zip(PARAMETER_NAMES, symbols)))
+    return {k: v.evalf(30) for k, v in exact_benchmark_values(p).items()}
+
+
+def parameter_dependence(expr: sm.Expr, p: Any = None) -> frozenset[str]:
+    r"""Names of the parameters an expression really depends on.
+
+    Each free symbol counts only if changing it changes the value: the
+    expression is evaluated at the benchmark (30-digit floats) and with that
+    one parameter moved by one part in a million; where the two agree to
+    round-off, :func:`sympy.simplify` of the derivative decides. So a symbol
+    that cancels is not reported.
+
+    >>> sorted(parameter_dependence(symbolic_matrices()["K0"][0, 0]))
+    ['mB', 'mF', 'mH', 'mR', 'rF', 'rR', 'zB', 'zH']
+    """
+    p = parameter_symbols() if p is None else p
+    name_of = {getattr(p, n): n for n in PARAMETER_NAMES}
+    subs = _benchmark_floats(tuple(getattr(p, n) for n in PARAMETER_NAMES))
+    expr = sm.sympify(expr)
+    base = expr.xreplace(subs)
+    found = set()
+    for sym in expr.free_symbols:
+        if sym not in name_of:
+            raise ValueError(f"expr contains {sym!r}: not a parameter symbol")
+        moved = expr.xreplace({**subs, sym: subs[sym] * (1 + sm.Float("1e-6", 30))})
+        if abs(moved - base) > 1e-20 * (1 + abs(base)) or sm.simplify(sm.diff(expr, sym)) != 0:
+            found.add(name_of[sym])
+    return frozenset(found)
+
+
+def dependence_table(
+    matrices: dict[str, sm.Matrix] | None = None, p: Any = None
+) -> dict[tuple[str, int, int], frozenset[str]]:
+    r"""For every entry ``(name, row, column)``, the parameters it depends on.
+
+    >>> t = dependence_table()
+    >>> sorted(t["K2", 0, 1])[:4], t["K2", 0, 0]
+    (['IFyy', 'IRyy', 'lam', 'mB'], frozenset())
+    """
+    p = parameter_symbols() if p is None else p
+    matrices = symbolic_matrices(p) if matrices is None else matrices
+    return {(k, i, j): parameter_dependence(m[i, j], p) for k, m in matrices.items()
+            for i in range(m.rows) for j in range(m.cols)}

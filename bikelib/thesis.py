@@ -1,0 +1,341 @@
+r"""The thesis' formulas *as printed*, to document where they differ from the benchmark.
+
+The thesis (Dias, IME-USP) copies the closed-form expressions of Meijaard et
+al. (2007), Appendix A, into its section 1.4 and builds a state-space form in
+its section 2.1. A few of its formulas are misprinted. This module evaluates
+the printed forms so that the book can show, computed, what each misprint
+would do; it never writes a *correct* formula of the model again: the correct
+values always come from :mod:`bikelib.model`, and each misprint is injected
+into those formulas with the ``overrides`` of
+:func:`bikelib.model.intermediate_quantities`, so that it propagates to every
+later quantity exactly as it would in the thesis.
+
+The misprints, keyed by the name used in this module (:data:`MISPRINTS`):
+
+``ITxx``
+    :math:`I_{Txx}` has :math:`m_H r_H^2 + m_B r_B^2` where the benchmark has
+    :math:`m_B z_B^2 + m_H z_H^2`. The symbols :math:`r_B, r_H` are defined
+    nowhere in the thesis. Read as the distance of each centre of mass from the
+    x axis they would be :math:`|z_B|, |z_H|` and the formula correct; read as
+    the distance from the origin (the rear contact point),
+    :math:`r^2 = x^2 + z^2`, which is the reading evaluated here.
+``zA``
+    :math:`z_A = (x_H m_H - r_F m_F)/m_A` where the benchmark has :math:`z_H m_H`.
+``SA``
+    :math:`S_A = m_A u_A + \mu I_{Txz}` where the benchmark has :math:`\mu m_T x_T`.
+``C1``
+    :math:`C_{1\phi\delta}` has :math:`(I_{Tzz}/w)\cos\lambda` where the
+    benchmark has :math:`(I_{Txz}/w)\cos\lambda`.
+
+The state matrix of the thesis' eqs. 11 and 15, :math:`A = [0, I; CV, KV]`
+with :math:`CV = vM^{-1}C_1` and :math:`KV = M^{-1}(gK_0 + v^2K_2)`, is
+:func:`thesis_state_matrix`; the benchmark's is
+:func:`bikelib.model.state_matrices`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .model import _as_array, _speeds, canonical_matrices, intermediate_quantities, matrix_entries
+
+__all__ = [
+    "THESIS_TABLE_1",
+    "THESIS_PARAMETER_COUNT",
+    "MISPRINTS",
+    "thesis_quantities",
+    "thesis_matrices",
+    "thesis_state_matrix",
+    "thesis_input_matrix",
+    "quadratic_eigenvalues",
+    "stable_speeds_from_matrices",
+]
+
+#: The thesis' Table 1 as printed (SI units), including the speed ``v`` that
+#: it lists among the parameters.
+THESIS_TABLE_1: dict[str, float] = {
+    "w": 1.02, "c": 0.08, "lam": math.pi / 10, "g": 9.81, "v": 5.0,
+    "rR": 0.3, "mR": 2.0, "IRxx": 0.0603, "IRyy": 0.12,
+    "rF": 0.35, "mF": 3.0, "IFxx": 0.1405, "IFyy": 0.28,
+    "xB": 0.3, "zB": -0.9, "mB": 85.0, "IBxx": 9.2, "IByy": 11.0, "IBzz": 2.8, "IBxz": 2.4,
+    "xH": 0.9, "zH": -0.7, "mH": 4.0,
+    "IHxx": 0.05892, "IHyy": 0.06, "IHzz": 0.00708, "IHxz": -0.00756,
+}
+
+#: The number of parameters the thesis' section 1.2 says define the model.
+THESIS_PARAMETER_COUNT = 25
+
+
+def _itxx_as_printed(p: Any, q: dict[str, Any]) -> Any:
+    """I_Txx with m_H r_H^2 + m_B r_B^2, r read as the distance from the origin."""
+    rB2 = p.xB**2 + p.zB**2
+    rH2 = p.xH**2 + p.zH**2
+    return (p.IRxx + p.IBxx + p.IFxx + p.IHxx
+            + p.mR * p.rR**2 + p.mH * rH2 + p.mF * p.rF**2 + p.mB * rB2)
+
+
+def _za_as_printed(p: Any, q: dict[str, Any]) -> Any:
+    """z_A with x_H m_H in place of z_H m_H."""
+    return (p.xH * p.mH - p.rF * p.mF) / q["mA"]
+
+
+def _sa_as_printed(p: Any, q: dict[str, Any]) -> Any:
+    """S_A with mu I_Txz in place of mu m_T x_T."""
+    return q["mA"] * q["uA"] + q["mu"] * q["ITxz"]
+
+
+#: The thesis' misprinted intermediate quantities, as overrides for
+#: :func:`bikelib.model.intermediate_quantities` (``"C1"`` is a matrix entry,
+#: handled by :func:`thesis_matrices`).
+MISPRINTS: dict[str, Callable[[Any, dict[str, Any]], Any] | None] = {
+    "ITxx": _itxx_as_printed,
+    "zA": _za_as_printed,
+    "SA": _sa_as_printed,
+    "C1": None,
+}
+
+
+def _check_misprints(misprints: Iterable[str]) -> tuple[str, ...]:
+    chosen = tuple(misprints)
+    unknown = [m for m in chosen if m not in MISPRINTS]
+    if unknown:
+        raise ValueError(
+            f"misprints = {unknown!r}: unknown; expected some of {', '.join(MISPRINTS)}"
+        )
+    return chosen
+
+
+def thesis_quantities(p: Any, misprints: Iterable[str] = tuple(MISPRINTS)) -> dict[str, Any]:
+    """The intermediate quantities with some of the thesis' misprints.
+
+    Parameters
+    ----------
+    p
+        The bicycle (see :func:`bikelib.model.intermediate_quantities`).
+    misprints
+        Names of :data:`MISPRINTS` to apply (default: all of them); every
+        other quantity is the benchmark's.
+
+    Returns
+    -------
+    dict
+        As :func:`bikelib.model.intermediate_quantities` [SI units].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> q = thesis_quantities(benchmark(), ["zA"])
+    >>> round(float(q["zA"]), 6), round(float(intermediate_quantities(benchmark())["zA"]), 6)
+    (0.364286, -0.55)
+    """
+    chosen = _check_misprints(misprints)
+    overrides = {m: MISPRINTS[m] for m in chosen if MISPRINTS[m] is not None}
+    return intermediate_quantities(p, overrides=overrides)
+
+
+def thesis_matrices(
+    p: Any, misprints: Iterable[str] = tuple(MISPRINTS)
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    r"""``(M, C1, K0, K2)`` computed with some of the thesis' misprints.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    misprints
+        Names of :data:`MISPRINTS` to apply (default: all). With ``"C1"``,
+        the entry :math:`C_{1\phi\delta}` is the thesis' one, which has
+        :math:`I_{Tzz}` in place of :math:`I_{Txz}`: the benchmark's entry
+        plus :math:`(I_{Tzz} - I_{Txz})\cos\lambda / w`.
+
+    Returns
+    -------
+    M, C1, K0, K2 : numpy.ndarray
+        As :func:`bikelib.model.canonical_matrices`.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> M, C1, K0, K2 = thesis_matrices(benchmark(), ["C1"])
+    >>> round(float(C1[0, 1]), 6), round(float(canonical_matrices(benchmark())[1][0, 1]), 6)
+    (22.757365, 33.866414)
+    """
+    chosen = _check_misprints(misprints)
+    overrides = {m: MISPRINTS[m] for m in chosen if MISPRINTS[m] is not None}
+    e = matrix_entries(p, overrides=overrides)
+    M, C1, K0, K2 = (_as_array(e[k]) for k in ("M", "C1", "K0", "K2"))
+    if "C1" in chosen:
+        q = intermediate_quantities(p, overrides=overrides)
+        C1 = C1.copy()
+        C1[..., 0, 1] += (q["ITzz"] - q["ITxz"]) / p.w * np.cos(p.lam)
+    return M, C1, K0, K2
+
+
+def thesis_state_matrix(p: Any, v: Any) -> np.ndarray:
+    r"""The state matrix as the thesis' eqs. 11 and 15 print it.
+
+    :math:`A = \begin{bmatrix} 0 & I \\ CV & KV \end{bmatrix}` with
+    :math:`CV = vM^{-1}C_1` (eq. 8) and :math:`KV = M^{-1}(gK_0 + v^2K_2)`
+    (eq. 9), for the state :math:`x = (\phi, \delta, \dot\phi, \dot\delta)`
+    of eq. 10; the matrices are the benchmark's, so that only the layout of
+    eq. 11 is the thesis'. Compare :func:`bikelib.model.state_matrices`.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], scalar or 1-D array of ``n`` speeds.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(4, 4)``, or ``(n, 4, 4)`` [1/s^2 and 1/s entries].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> A = thesis_state_matrix(benchmark(), 0.0)
+    >>> float(abs(A[2:, :2]).max())  # CV vanishes at rest
+    0.0
+    """
+    speeds = _speeds(v)
+    M, C1, K0, K2 = canonical_matrices(p)
+    Minv = np.linalg.inv(M)
+    vv = speeds[..., None, None]
+    A = np.zeros(speeds.shape + (4, 4))
+    A[..., :2, 2:] = np.eye(2)
+    A[..., 2:, :2] = vv * (Minv @ C1)                   # CV, eq. 8
+    A[..., 2:, 2:] = Minv @ (p.g * K0 + vv**2 * K2)     # KV, eq. 9
+    return A
+
+
+def thesis_input_matrix(p: Any) -> np.ndarray:
+    r"""The single input column of the thesis' eq. 15, ``(0, 0, M^-1_21, M^-1_22)``.
+
+    Eq. 12 writes :math:`B = [0; M^{-1}]`, a 4x2 matrix (two inputs), while
+    eq. 7 declares a scalar input :math:`u \in \mathbb{R}`; eq. 15 keeps one
+    column, written with the entries of the *second row* of :math:`M^{-1}`.
+    Because :math:`M` is symmetric, so is :math:`M^{-1}`, and this equals the
+    second column of :math:`B`: the steer-torque input :math:`u = T_\delta`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(4, 1)`` [1/(kg m^2)].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark, state_matrices
+    >>> b = thesis_input_matrix(benchmark())
+    >>> bool(np.allclose(b[:, 0], state_matrices(benchmark(), 5.0)[1][:, 1], rtol=1e-14))
+    True
+    """
+    M = canonical_matrices(p)[0]
+    Minv = np.linalg.inv(M)
+    return np.array([[0.0], [0.0], [Minv[1, 0]], [Minv[1, 1]]])
+
+
+def quadratic_eigenvalues(
+    M: np.ndarray, C: np.ndarray, K: np.ndarray
+) -> np.ndarray:
+    r"""Roots ``s`` of :math:`\det(M s^2 + C s + K) = 0` for any 2x2 matrices.
+
+    The eigenvalues of :math:`\begin{bmatrix} 0 & I \\ -M^{-1}K & -M^{-1}C
+    \end{bmatrix}`, batched over stacks of matrices: what
+    :func:`bikelib.model.eigenvalues` computes for the benchmark's matrices,
+    here for matrices given directly (for example :func:`thesis_matrices`).
+
+    Parameters
+    ----------
+    M, C, K
+        2x2 matrices, or stacks of them that broadcast to ``(..., 2, 2)``;
+        ``M`` invertible.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 4)``, complex, each row sorted by real part, then imaginary
+        part [1/s].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark, canonical_matrices, eigenvalues
+    >>> M, C1, K0, K2 = canonical_matrices(benchmark())
+    >>> s = quadratic_eigenvalues(M, 5.0 * C1, 9.81 * K0 + 25.0 * K2)
+    >>> bool(np.allclose(s, eigenvalues(benchmark(), 5.0), atol=1e-10))
+    True
+    """
+    M, C, K = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (M, C, K)))
+    if M.shape[-2:] != (2, 2):
+        raise ValueError(f"M has shape {M.shape}: the matrices must be (..., 2, 2)")
+    Minv = np.linalg.inv(M)
+    first_order = np.zeros(M.shape[:-2] + (4, 4))
+    first_order[..., :2, 2:] = np.eye(2)
+    first_order[..., 2:, :2] = -Minv @ K
+    first_order[..., 2:, 2:] = -Minv @ C
+    ev = np.linalg.eigvals(first_order)
+    order = np.lexsort((ev.imag, ev.real), axis=-1)
+    return np.take_along_axis(ev, order, axis=-1)
+
+
+def stable_speeds_from_matrices(
+    matrices: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    g: float, v_max: float = 20.0, n: int = 2001,
+) -> list[tuple[float, float]]:
+    """Speed intervals in which ``M, C1, K0, K2`` give all eigenvalues in Re < 0.
+
+    For matrices that are not the benchmark's (for those the exact
+    :func:`bikelib.model.stable_speed_intervals` applies): the largest real
+    part is scanned on ``n`` speeds in ``[0, v_max]`` and every sign change
+    refined by Brent's method to 1e-12 m/s.
+
+    Parameters
+    ----------
+    matrices
+        ``(M, C1, K0, K2)`` for one bicycle.
+    g
+        Gravity [m/s^2].
+    v_max, n
+        Speed range scanned [m/s] and number of speeds.
+
+    Returns
+    -------
+    list of (float, float)
+        Stable intervals [m/s]; an upper bound equal to ``v_max`` means
+        "still stable at ``v_max``".
+
+    Examples
+    --------
+    >>> from bikelib import benchmark, canonical_matrices
+    >>> [tuple(round(x, 6) for x in r)
+    ...  for r in stable_speeds_from_matrices(canonical_matrices(benchmark()), 9.81)]
+    [(4.292383, 6.024262)]
+    """
+    if not (np.isfinite(v_max) and v_max > 0):
+        raise ValueError(f"v_max = {v_max!r}: must be positive and finite")
+    if n < 3:
+        raise ValueError(f"n = {n!r}: need at least 3 speeds")
+    M, C1, K0, K2 = (np.asarray(x, dtype=float) for x in matrices)
+    speeds = np.linspace(0.0, v_max, n)
+
+    def growth(v: np.ndarray) -> np.ndarray:
+        v = np.asarray(v, dtype=float)[..., None, None]
+        return quadratic_eigenvalues(M, v * C1, g * K0 + v**2 * K2).real.max(axis=-1)
+
+    stable = growth(speeds) < 0
+    edges = []
+    for k in np.flatnonzero(stable[1:] != stable[:-1]):
+        edges.append(brentq(lambda v: float(growth(v)), speeds[k], speeds[k + 1], xtol=1e-12))
+    bounds = [0.0, *edges, v_max]
+    starts_stable = bool(stable[0])
+    intervals = []
+    for i, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:])):
+        if (i % 2 == 0) == starts_stable:
+            intervals.append((float(lo), float(hi)))
+    return intervals
