@@ -16,7 +16,9 @@ import numpy as np
 from .model import intermediate_quantities
 from .parameters import BenchmarkParameters
 
-__all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS", "plot_manoeuvre"]
+__all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS", "plot_manoeuvre",
+           "plot_eigenvalues_vs_speed", "plot_stability_map", "plot_mode_shapes",
+           "draw_pose", "animate_motion"]
 
 #: rcParams of the book's figures (legible at the page width).
 STYLE: dict[str, Any] = {
@@ -233,3 +235,207 @@ def plot_manoeuvre(
     if label is not None:
         axes[0].legend()
     return axes
+
+
+def plot_eigenvalues_vs_speed(
+    modes: Any, part: str = "real", stable: Any = None, ax: Any = None
+) -> Any:
+    """Real or imaginary parts of the tracked eigenvalues against speed, by mode.
+
+    Parameters
+    ----------
+    modes
+        A :class:`bikelib.stability.TrackedModes` (columns named by
+        :data:`bikelib.stability.MODE_LABELS`), coloured by
+        :data:`MODE_COLORS`.
+    part
+        ``"real"`` or ``"imag"`` (the imaginary part is drawn for its
+        non-negative member only, the weave's frequency).
+    stable
+        ``(v_weave, v_capsize)`` [m/s] to shade as the self-stable band, or
+        ``None``.
+    ax
+        Axes to draw into; a new figure if ``None``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    from .stability import MODE_LABELS
+
+    if part not in ("real", "imag"):
+        raise ValueError(f"part = {part!r}: must be 'real' or 'imag'")
+    ax = _new_axes(ax)
+    values = modes.eigenvalues.real if part == "real" else np.abs(modes.eigenvalues.imag)
+    seen = set()
+    for i, label in enumerate(MODE_LABELS):
+        if part == "imag" and label == "weave" and i > 0 and MODE_LABELS[i - 1] == "weave":
+            continue
+        ax.plot(modes.speeds, values[:, i], color=MODE_COLORS[label],
+                label=None if label in seen else label)
+        seen.add(label)
+    if stable is not None and np.all(np.isfinite(stable)):
+        ax.axvspan(stable[0], stable[1], color="0.85", zorder=0, label="self-stable")
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("Re(s) [1/s]" if part == "real" else "Im(s) [rad/s]")
+    ax.set_xlim(modes.speeds[0], modes.speeds[-1])
+    ax.legend(loc="best")
+    return ax
+
+
+def plot_stability_map(
+    speeds: np.ndarray, values: np.ndarray, max_real: np.ndarray,
+    ylabel: str, ax: Any = None, limit: float = 2.0,
+) -> Any:
+    """A map of the largest real part over speed times a design parameter.
+
+    Blue where self-stable (negative), red where unstable, with the zero
+    contour (the exact boundaries appear as its edges).
+
+    Parameters
+    ----------
+    speeds, values
+        Grid axes: speeds [m/s] (``n``) and parameter values (``m``).
+    max_real
+        Largest real part [1/s], shape ``(m, n)``.
+    ylabel
+        Label of the parameter axis, with unit.
+    ax
+        Axes to draw into; a new figure if ``None``.
+    limit
+        The colour scale spans ``[-limit, limit]`` [1/s].
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    from matplotlib.colors import TwoSlopeNorm
+
+    ax = _new_axes(ax)
+    mesh = ax.pcolormesh(speeds, values, np.clip(max_real, -limit, limit), cmap="RdBu_r",
+                         norm=TwoSlopeNorm(0.0, -limit, limit), shading="auto", rasterized=True)
+    ax.contour(speeds, values, max_real, levels=[0.0], colors="k", linewidths=1.2)
+    ax.figure.colorbar(mesh, ax=ax, label="largest Re(s) [1/s]")
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(False)
+    return ax
+
+
+def plot_mode_shapes(ratios: dict[str, complex], ax: Any = None) -> Any:
+    """Phasors of mode shapes: roll (length 1) and steer ``delta/phi`` per mode.
+
+    Parameters
+    ----------
+    ratios
+        Name of the mode (a key of :data:`MODE_COLORS`, optionally followed
+        by text, e.g. ``"weave, 5 m/s"``) to its complex steer/roll ratio.
+    ax
+        Axes to draw into; a new figure if ``None``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax = _new_axes(ax)
+    ax.annotate("", (1.0, 0.0), (0.0, 0.0), arrowprops={"arrowstyle": "->", "color": "k", "lw": 2})
+    ax.text(1.02, 0.02, r"roll $\phi$", color="k")
+    reach = 1.0
+    for name, r in ratios.items():
+        color = MODE_COLORS.get(name.split(",")[0].strip(), "0.3")
+        ax.annotate("", (r.real, r.imag), (0.0, 0.0),
+                    arrowprops={"arrowstyle": "->", "color": color, "lw": 2})
+        ax.text(r.real, r.imag, f"  steer $\\delta$, {name}", color=color, va="bottom")
+        reach = max(reach, abs(r))
+    ax.set_xlim(-1.2 * reach, 1.6 * reach)
+    ax.set_ylim(-1.2 * reach, 1.2 * reach)
+    ax.set_aspect("equal")
+    ax.set_xlabel("in phase with the roll [rad per rad of roll]")
+    ax.set_ylabel("leading the roll by 90 degrees [rad/rad]")
+    return ax
+
+
+def draw_pose(p: BenchmarkParameters, phi: float, delta: float, axes: Any) -> Any:
+    """The bicycle at roll ``phi`` and steer ``delta`` [rad], seen from behind and from above.
+
+    Parameters
+    ----------
+    p
+        The bicycle (its wheelbase, wheel radius and rear frame height).
+    phi, delta
+        Roll (to the right positive) and steer angle [rad].
+    axes
+        Two axes: rear view and top view (they are cleared first).
+
+    Returns
+    -------
+    The two axes.
+    """
+    rear, top = axes
+    for ax in axes:
+        ax.cla()
+    h = -p.zB
+    rear.plot([-0.8, 0.8], [0, 0], color="k", lw=1)
+    rear.plot([0, h * np.sin(phi)], [0, h * np.cos(phi)], color="tab:purple", lw=4)
+    rear.plot(h * np.sin(phi), h * np.cos(phi), "o", color="tab:purple", ms=10)
+    rear.set_xlim(-0.8, 0.8)
+    rear.set_ylim(-0.05, 1.3)
+    rear.set_aspect("equal")
+    rear.set_title("from behind: roll")
+    rear.set_xlabel("lateral [m]")
+    rear.set_ylabel("height [m]")
+    r = p.rF
+    top.plot([0.0, p.w], [0.0, 0.0], color="tab:purple", lw=4)
+    top.plot([-p.rR, p.rR], [0.0, 0.0], color="0.25", lw=6)
+    d = np.array([np.cos(delta), np.sin(delta)])
+    top.plot(p.w + r * np.array([-d[0], d[0]]), r * np.array([-d[1], d[1]]), color="0.25", lw=6)
+    bar = np.array([-d[1], d[0]]) * 0.3
+    top.plot(p.w + np.array([-bar[0], bar[0]]), np.array([-bar[1], bar[1]]), color="tab:orange", lw=3)
+    top.set_xlim(-0.5, p.w + 0.6)
+    top.set_ylim(-0.55, 0.55)
+    top.set_aspect("equal")
+    top.set_title("from above: steer")
+    top.set_xlabel("forward [m]")
+    top.set_ylabel("lateral [m]")
+    return axes
+
+
+def animate_motion(
+    p: BenchmarkParameters, t: np.ndarray, phi: np.ndarray, delta: np.ndarray,
+    fig: Any = None, interval_ms: float = 100.0,
+) -> Any:
+    """An animation of the bicycle following roll and steer histories (see :func:`draw_pose`).
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    t, phi, delta
+        Times [s] and the roll and steer angles [rad] at those times (one
+        frame each: keep them few for a small page).
+    fig
+        Figure to draw into; a new one if ``None``.
+    interval_ms
+        Delay between frames [ms].
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        Embed it with ``to_jshtml()`` for a page without a kernel.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+
+    if not (len(t) == len(phi) == len(delta)):
+        raise ValueError(f"len(t) = {len(t)}, len(phi) = {len(phi)}, len(delta) = {len(delta)}: must be equal")
+    if fig is None:
+        fig = plt.figure(figsize=(7.0, 3.0))
+    axes = fig.subplots(1, 2)
+
+    def frame(k: int) -> Any:
+        draw_pose(p, float(phi[k]), float(delta[k]), axes)
+        fig.suptitle(f"t = {t[k]:.2f} s")
+        return axes
+
+    return FuncAnimation(fig, frame, frames=len(t), interval=interval_ms)
