@@ -18,7 +18,7 @@ from .parameters import BenchmarkParameters
 
 __all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS", "plot_manoeuvre",
            "plot_eigenvalues_vs_speed", "plot_stability_map", "plot_mode_shapes",
-           "draw_pose", "animate_motion"]
+           "draw_pose", "animate_motion", "draw_coordinates"]
 
 #: rcParams of the book's figures (legible at the page width).
 STYLE: dict[str, Any] = {
@@ -439,3 +439,130 @@ def animate_motion(
         return axes
 
     return FuncAnimation(fig, frame, frames=len(t), interval=interval_ms)
+
+
+def _angle_mark(ax: Any, centre: np.ndarray, radius: float, start_deg: float, end_deg: float,
+                label: str, color: str = "k") -> None:
+    """An arc with an arrow head from ``start_deg`` to ``end_deg`` and a label at its middle."""
+    from matplotlib.patches import FancyArrowPatch
+
+    t = np.radians(np.linspace(start_deg, end_deg, 30))
+    pts = centre + radius * np.c_[np.cos(t), np.sin(t)]
+    ax.plot(pts[:-1, 0], pts[:-1, 1], color=color, lw=1)
+    ax.add_patch(FancyArrowPatch(pts[-3], pts[-1], arrowstyle="-|>", mutation_scale=10,
+                                 color=color, lw=1))
+    mid = np.radians(0.5 * (start_deg + end_deg))
+    ax.text(*(centre + 1.35 * radius * np.array([np.cos(mid), np.sin(mid)])), label,
+            color=color, ha="center", va="center")
+
+
+def draw_coordinates(p: BenchmarkParameters, axes: Any = None, phi: float = 0.25,
+                     delta: float = 0.4, psi: float = 0.3) -> Any:
+    r"""The coordinates of the Carvallo-Whipple model, in three views.
+
+    Side view: the benchmark's axes (x forward, z down, y into the page) at
+    the rear contact point P, and the steer angle :math:`\delta` about the
+    steer axis. Rear view: the roll angle :math:`\phi` of the rear frame about
+    the x axis, with the whole bicycle's centre of mass T. Top view: the rear
+    contact point :math:`(x_P, y_P)`, the yaw angle :math:`\psi` of the rear
+    frame and the steer angle, whose effect on the ground is the front
+    wheel's heading :math:`\delta\cos\lambda` (to first order). The angles
+    are drawn exaggerated (``phi``, ``delta``, ``psi`` [rad]) to be visible.
+
+    Parameters
+    ----------
+    p
+        The bicycle (its geometry sets the proportions).
+    axes
+        Three axes (side, rear, top); a new 1 x 3 figure if ``None``.
+    phi, delta, psi
+        Roll, steer and yaw angles drawn [rad].
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes
+        The three axes.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from bikelib import benchmark
+    >>> axes = draw_coordinates(benchmark())
+    >>> [ax.get_title() for ax in axes]
+    ['side view', 'from behind', 'from above']
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(1, 3, figsize=(11.0, 3.8), gridspec_kw={"width_ratios": [1.6, 0.9, 1.5]})
+    side, rear, top = axes
+    q = intermediate_quantities(p)
+    arrow = {"arrowstyle": "-|>", "lw": 1.2, "color": "k"}
+    # -- side view: the bicycle, the axes at P, the steer rotation about the axis
+    draw_bicycle(p, ax=side, annotate=False)
+    side.get_legend().remove()
+    side.annotate("", (0.45, 0.0), (0.0, 0.0), arrowprops=arrow)
+    side.annotate("", (0.0, -0.35), (0.0, 0.0), arrowprops=arrow)
+    side.text(0.47, 0.03, "$x$")
+    side.text(0.04, -0.33, "$z$ (down)")
+    side.plot(0.0, 0.0, "ko", ms=4)
+    side.text(-0.12, 0.04, "P")
+    geo = bicycle_geometry(p)
+    u = geo["steer_dir"]
+    centre = geo["axis_ground"] + (np.dot(geo["front_hub"] - geo["axis_ground"], u) + 0.62) * u
+    ellipse_t = np.linspace(0.15, 1.85 * np.pi, 40)
+    normal = np.array([u[1], -u[0]])
+    ring = centre + 0.09 * np.outer(np.cos(ellipse_t), normal) + 0.025 * np.outer(np.sin(ellipse_t), u)
+    side.plot(ring[:, 0], ring[:, 1], color="tab:orange", lw=1)
+    side.annotate("", ring[-1], ring[-3], arrowprops={**arrow, "color": "tab:orange"})
+    side.text(*(centre - 0.16 * normal), r"$\delta$", color="tab:orange", va="center")
+    side.set_ylim(-0.45, None)
+    side.set_title("side view")
+    # -- rear view: roll about the x axis (x into the page, y to the right)
+    h = -float(q["zT"])
+    top_pt = 1.25 * h * np.array([np.sin(phi), np.cos(phi)])
+    rear.plot([-0.7, 0.7], [0, 0], color="k", lw=1)
+    rear.plot([0, top_pt[0]], [0, top_pt[1]], color="tab:purple", lw=3)
+    rear.plot([0, 0], [0, 1.2 * h], ":", color="0.5", lw=1)
+    _com_marker(rear, h * np.array([np.sin(phi), np.cos(phi)]), "T", "tab:purple")
+    rear.annotate("", h * np.array([np.sin(phi), np.cos(phi)]) - [0, 0.35],
+                  h * np.array([np.sin(phi), np.cos(phi)]), arrowprops=arrow)
+    rear.text(h * np.sin(phi) + 0.04, h * np.cos(phi) - 0.3, "$m_T g$")
+    _angle_mark(rear, np.zeros(2), 0.45, 90, 90 - np.degrees(phi), r"$\phi$")
+    rear.annotate("", (0.4, 0.0), (0.0, 0.0), arrowprops=arrow)
+    rear.text(0.42, 0.03, "$y$")
+    rear.set_aspect("equal")
+    rear.set_xlim(-0.7, 0.7)
+    rear.set_ylim(-0.1, 1.3 * h)
+    rear.set_xlabel("y, to the right [m]")
+    rear.set_ylabel("height [m]")
+    rear.set_title("from behind")
+    # -- top view: position of P, yaw psi, steer on the ground delta cos(lam)
+    heading = np.array([np.cos(psi), np.sin(psi)])
+    P = np.array([0.2, 0.15])
+    Q = P + p.w * heading
+    top.annotate("", (1.9, -0.1), (-0.1, -0.1), arrowprops={**arrow, "color": "0.5"})
+    top.text(1.9, -0.14, "$x$", color="0.5")
+    top.plot([P[0], P[0]], [-0.1, P[1]], ":", color="0.5", lw=1)
+    top.plot([P[0], Q[0]], [P[1], Q[1]], color="tab:purple", lw=3)
+    top.plot(*np.c_[P - p.rR * heading, P + p.rR * heading], color="0.25", lw=5)
+    front = np.array([np.cos(psi + delta * np.cos(p.lam)), np.sin(psi + delta * np.cos(p.lam))])
+    top.plot(*np.c_[Q - p.rF * front, Q + p.rF * front], color="0.25", lw=5)
+    top.plot(*np.c_[Q, Q + 0.55 * heading], ":", color="0.5", lw=1)
+    top.plot(*np.c_[P, P + 0.55 * np.array([1.0, 0.0])], ":", color="0.5", lw=1)
+    _angle_mark(top, P, 0.45, 0, np.degrees(psi), r"$\psi$")
+    _angle_mark(top, Q, 0.45, np.degrees(psi), np.degrees(psi + delta * np.cos(p.lam)),
+                r"$\delta\cos\lambda$", color="tab:orange")
+    for pt, name in ((P, "P"), (Q, "Q")):
+        top.plot(*pt, "ko", ms=4)
+        top.text(pt[0] - 0.08, pt[1] - 0.06, name)
+    top.text(P[0] + 0.02, -0.15, "$x_P$", fontsize=9)
+    top.text(P[0] + 0.03, 0.04, "$y_P$", fontsize=9)
+    top.set_aspect("equal")
+    top.set_xlim(-0.2, 2.0)
+    top.set_ylim(1.2, -0.3)  # y (to the right of the rider) points down the page seen from above
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y, to the right [m]")
+    top.set_title("from above")
+    return axes
