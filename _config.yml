@@ -65,6 +65,11 @@ sphinx:
     # No widget manager or require.js from CDNs: readers of the static site
     # see static figures.
     nb_ipywidgets_js: {}
+    # HTML outputs of cells (tables with symbols) are typeset by MathJax too
+    myst_mathjax_classes: "tex2jax_process|mathjax_process|math|output_area|text_html"
+    html_context:
+      # light/dark as the reader's system (without it the theme logs an error)
+      default_mode: auto
     mathjax3_config:
       tex:
         macros:

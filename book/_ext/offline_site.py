@@ -8,6 +8,9 @@ Registered in ``_config.yml`` (``sphinx.local_extensions``). It
 - lets the notebooks' kernels use matplotlib's inline backend: an inherited
   ``MPLBACKEND=Agg`` (handy for tests) would make a figure render as the text
   ``<Figure size ... with 1 Axes>`` instead of an image;
+- removes thebe (live code, off in this book: ``launch_buttons.thebe``) from
+  every page: Jupyter Book always loads sphinx-thebe, whose loader declares
+  ``THEBE_JS_URL`` (an unpkg address) twice, a JavaScript error on every page;
 - removes the themes' JavaScript/CSS source maps (``*.map``, a third of the
   site's size) from the HTML output: readers never load them.
 """
@@ -46,6 +49,21 @@ def inline_figures(app: Sphinx, config: Config) -> None:
         del os.environ["MPLBACKEND"]
 
 
+def _is_thebe(asset: Any) -> bool:
+    """True for sphinx-thebe's script, inline configuration or stylesheet."""
+    name = getattr(asset, "filename", None) or str(asset)
+    body = getattr(asset, "attributes", {}).get("body", "") or ""
+    return "sphinx-thebe" in name or "THEBE_JS_URL" in body
+
+
+def drop_thebe(app: Sphinx, pagename: str, templatename: str, context: dict[str, Any],
+               doctree: Any) -> None:
+    """Remove thebe's assets from a page's ``<head>`` (thebe is off)."""
+    for key in ("script_files", "css_files"):
+        if key in context:
+            context[key] = [a for a in context[key] if not _is_thebe(a)]
+
+
 def drop_source_maps(app: Sphinx, exception: Exception | None) -> None:
     """Delete ``*.map`` files from the HTML output's ``_static``."""
     if exception is not None or app.builder.format != "html":
@@ -57,5 +75,6 @@ def drop_source_maps(app: Sphinx, exception: Exception | None) -> None:
 def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("config-inited", check_mathjax)
     app.connect("config-inited", inline_figures)
+    app.connect("html-page-context", drop_thebe, priority=900)
     app.connect("build-finished", drop_source_maps)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
