@@ -9,6 +9,7 @@ import timeit
 import numpy as np
 
 import bikelib
+from bikelib import stability
 
 
 def best_ms(stmt, number: int, repeat: int = 7) -> float:
@@ -27,6 +28,14 @@ def main() -> None:
          best_ms(lambda: [bikelib.eigenvalues(p, v) for v in v1k], 1, repeat=3)),
         ("eigenvalues, 100,000 speeds (batched)", best_ms(lambda: bikelib.eigenvalues(p, v100k), 1, repeat=3)),
         ("stable_speed_range", best_ms(lambda: bikelib.stable_speed_range(p), 200)),
+        # chapter 2 (stability); targets: map <= 500 ms, explorer update <= 10 ms
+        ("stability map, 200 speeds x 200 m_B (batched)",
+         best_ms(lambda: stability.stability_map(p, np.linspace(0, 10, 200), "mB",
+                                                 np.linspace(30, 200, 200)), 1, repeat=3)),
+        ("explorer update (track_modes 201 speeds + stable range)",
+         best_ms(lambda: stability.explorer_state(p.replace(mB=60.0), np.linspace(0, 10, 201)), 20)),
+        ("stable_range_sweep, 400 values of m_B", best_ms(lambda: stability.stable_range_sweep(
+            p, "mB", np.linspace(30, 200, 400)), 50)),
     ]
     width = max(len(name) for name, _ in rows)
     for name, ms in rows:
