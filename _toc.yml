@@ -5,6 +5,13 @@ parts:
     numbered: true
     chapters:
       - file: notebooks/01_benchmark_bicycle
+  - caption: Stability
+    numbered: true
+    chapters:
+      - file: notebooks/05_state_space
+      - file: notebooks/06_eigenvalues_vs_speed
+      - file: notebooks/07_modes_and_responses
+      - file: notebooks/08_design_and_explorer
   - caption: Back matter
     chapters:
       - file: book/api
