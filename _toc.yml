@@ -12,6 +12,10 @@ parts:
       - file: notebooks/06_eigenvalues_vs_speed
       - file: notebooks/07_modes_and_responses
       - file: notebooks/08_design_and_explorer
+  - caption: For instructors
+    chapters:
+      - file: book/instructors
+      - file: notebooks/notation
   - caption: Back matter
     chapters:
       - file: book/api
