@@ -12,6 +12,16 @@ parts:
       - file: notebooks/06_eigenvalues_vs_speed
       - file: notebooks/07_modes_and_responses
       - file: notebooks/08_design_and_explorer
+  - caption: Controllability and control
+    numbered: true
+    chapters:
+      - file: notebooks/09_controllability
+      - file: notebooks/10_controllers
+      - file: notebooks/11_manoeuvres
+  - caption: Conclusions
+    numbered: true
+    chapters:
+      - file: notebooks/12_conclusions
   - caption: For instructors
     chapters:
       - file: book/instructors

@@ -40,10 +40,12 @@ __all__ = [
     "pbh_lost_mode",
     "steer_torque_zeros",
     "roll_zero_speed",
+    "bryson_weights",
     "lqr_gains",
     "lqr_schedule",
     "closed_loop_eigenvalues",
     "observer_closed_loop",
+    "input_gain_margins",
 ]
 
 #: Sensors by name: the state each one measures (a row of ``C``).
@@ -412,6 +414,24 @@ def roll_zero_speed(p: BenchmarkParameters) -> float:
     return float(np.sqrt(-p.g * K0[0, 1] / K2[0, 1]))
 
 
+def bryson_weights(*maxima: float) -> np.ndarray:
+    r"""Diagonal LQR weights from the largest acceptable values (Bryson's rule).
+
+    Each state (or input) is weighted by :math:`1/x_\mathrm{max}^2`, so that
+    reaching its largest acceptable value costs the same for all of them;
+    ``inf`` leaves a quantity unweighted.
+
+    Examples
+    --------
+    >>> bryson_weights(0.5, np.inf, 2.0).tolist()
+    [[4.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.25]]
+    """
+    m = np.asarray(maxima, dtype=float)
+    if m.ndim != 1 or m.size == 0 or np.any(~(m > 0)):
+        raise ValueError(f"maxima = {maxima!r}: need one or more positive values (inf allowed)")
+    return np.diag(1.0 / m**2)
+
+
 def lqr_gains(A: np.ndarray, B: np.ndarray, Q: Any, R: Any) -> np.ndarray:
     r"""LQR gains ``K`` (``u = -K x``) for a batch of systems at once.
 
@@ -456,6 +476,9 @@ def lqr_gains(A: np.ndarray, B: np.ndarray, Q: Any, R: Any) -> np.ndarray:
     if np.any(np.linalg.eigvalsh(R) <= 0):
         raise ValueError(f"R = {R.tolist()!r}: must be positive definite")
     n = A.shape[-1]
+    batch = np.broadcast_shapes(A.shape[:-2], B.shape[:-2], np.shape(Q)[:-2])
+    A = np.broadcast_to(A, batch + A.shape[-2:])
+    B = np.broadcast_to(B, batch + B.shape[-2:])
     Rinv_Bt = np.linalg.solve(R, np.swapaxes(B, -1, -2))
     H = np.concatenate([
         np.concatenate([A, -B @ Rinv_Bt], axis=-1),
@@ -547,3 +570,48 @@ def observer_closed_loop(
     top = np.concatenate([A, -B @ K], axis=-1)
     bottom = np.concatenate([L @ C, A - B @ K - L @ C], axis=-1)
     return np.concatenate([top, bottom], axis=-2)
+
+
+def input_gain_margins(
+    A: np.ndarray, B: np.ndarray, K: np.ndarray,
+    C: np.ndarray | None = None, L: np.ndarray | None = None, gains: Any = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    r"""Gain margins at the plant input: how far the torque can be scaled.
+
+    The actuator's output is multiplied by a factor ``k`` (``u = -k K x`` for
+    state feedback, or the observer-based loop of
+    :func:`observer_closed_loop` with ``k`` on the plant input only); the
+    closed loop is stable for ``k`` in an interval around 1, returned as
+    ``(lower, upper)`` read on the grid ``gains`` (default 801 factors
+    between 0.01 and 100, log-spaced; ``0``/``inf`` if the loop stays stable
+    to the end of the grid). Batched over the leading axes of ``A``.
+
+    Examples
+    --------
+    >>> A = np.array([[0.0, 1.0], [1.0, 0.0]]); B = np.array([[0.0], [1.0]])
+    >>> lo, hi = input_gain_margins(A, B, np.array([[2.0, 1.0]]))
+    >>> round(float(lo), 2), float(hi)
+    (0.5, inf)
+    """
+    k = np.logspace(-2, 2, 801) if gains is None else np.asarray(gains, dtype=float)
+    if k.ndim != 1 or np.any(np.diff(k) <= 0) or np.any(k <= 0):
+        raise ValueError(f"gains = {gains!r}: need increasing positive factors")
+    kk = k[:, None, None]
+    Ae, Be, Ke = (np.asarray(X, dtype=float)[..., None, :, :] for X in (A, B, K))
+    if L is None:
+        Acl = Ae - kk * (Be @ Ke)
+    else:
+        Ce, Le = np.asarray(C, dtype=float), np.asarray(L, dtype=float)[..., None, :, :]
+        top = np.concatenate(np.broadcast_arrays(Ae, -kk * (Be @ Ke)), axis=-1)
+        bottom = np.concatenate(np.broadcast_arrays(Le @ Ce, Ae - Be @ Ke - Le @ Ce), axis=-1)
+        Acl = np.concatenate(np.broadcast_arrays(top, bottom), axis=-2)
+    stable = np.max(np.linalg.eigvals(Acl).real, axis=-1) < 0
+    one = np.argmin(np.abs(np.log(k)))
+    if not np.all(stable[..., one]):
+        raise ValueError("the nominal loop (gain 1) is unstable: no gain margin")
+    idx = np.arange(k.size)
+    below = np.where(~stable & (idx < one), idx, -1).max(axis=-1)
+    above = np.where(~stable & (idx > one), idx, k.size).min(axis=-1)
+    lower = np.where(below >= 0, k[np.clip(below + 1, 0, k.size - 1)], 0.0)
+    upper = np.where(above < k.size, k[np.clip(above - 1, 0, k.size - 1)], np.inf)
+    return lower, upper

@@ -22,12 +22,25 @@ from typing import Any
 import numpy as np
 from scipy.signal import lsim
 
+from .control import bryson_weights, lqr_gains
 from .model import STATE_NAMES, _speeds, state_matrices
 from .parameters import BenchmarkParameters
 
-__all__ = ["PATH_STATE_NAMES", "path_matrices", "smooth_step", "simulate"]
+__all__ = [
+    "PATH_STATE_NAMES", "MAXIMA", "TORQUE_MAX", "path_matrices", "path_lqr",
+    "smooth_step", "simulate", "lane_change", "turn", "push_recovery",
+]
 
 PATH_STATE_NAMES = STATE_NAMES + ("psi", "y")
+
+#: The book's largest acceptable values of the states in a manoeuvre (Bryson's
+#: rule): 10 degrees of roll, steer and heading error, 0.3 m off the path;
+#: the rates are not weighted. Units rad, rad, rad/s, rad/s, rad, m.
+MAXIMA = {"phi": np.radians(10.0), "delta": np.radians(10.0), "phi_dot": np.inf,
+          "delta_dot": np.inf, "psi": np.radians(10.0), "y": 0.3}
+
+#: The book's largest acceptable steer torque [N m] (weight ``1/TORQUE_MAX**2``).
+TORQUE_MAX = 10.0
 
 
 def path_matrices(
@@ -147,3 +160,139 @@ def simulate(
     _, _, x = lsim((A - B @ K, B @ K, np.eye(k), np.zeros((k, k))), r, t, X0=x0)
     x = x.reshape(t.size, k)
     return x, -(x - r) @ K.T
+
+
+def path_lqr(
+    p: BenchmarkParameters, v: Any, lateral: bool = True,
+    maxima: dict[str, float] | None = None, torque_max: float = TORQUE_MAX,
+) -> np.ndarray:
+    """LQR steer-torque gains of the path model (batched over speed).
+
+    Weights by Bryson's rule from ``maxima`` (default :data:`MAXIMA`; keys
+    are state names, missing ones take the default) and ``torque_max`` [N m].
+    Returns ``(n, 1, k)`` gains (``(1, k)`` for a scalar speed) for
+    ``u = -K (x - r)``.
+
+    Examples
+    --------
+    >>> import bikelib
+    >>> K = path_lqr(bikelib.benchmark(), [3.0, 5.0])
+    >>> K.shape, round(float(K[1, 0, 5]), 4)
+    ((2, 1, 6), -33.3333)
+    """
+    bad = set(maxima or {}) - set(PATH_STATE_NAMES)
+    if bad:
+        raise ValueError(f"maxima has keys {sorted(bad)!r}: not states of {PATH_STATE_NAMES}")
+    m = {**MAXIMA, **(maxima or {})}
+    k = 6 if lateral else 5
+    A, B = path_matrices(p, v, lateral)
+    Q = bryson_weights(*(m[name] for name in PATH_STATE_NAMES[:k]))
+    return lqr_gains(A, B[..., 1:], Q, bryson_weights(torque_max))
+
+
+def _run(
+    p: BenchmarkParameters, v: float, K: Any, t: np.ndarray, lateral: bool,
+    x0: Any = None, reference: Any = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Simulate the path model at speed ``v`` with gains ``K`` (book's LQR if ``None``)."""
+    if np.ndim(v) != 0:
+        raise ValueError(f"v = {v!r}: a manoeuvre is simulated at one speed (a scalar)")
+    A, B = path_matrices(p, v)
+    if K is None:
+        K = path_lqr(p, v, lateral)
+    K = np.asarray(K, dtype=float).reshape(1, -1)
+    if K.shape[1] == 5:
+        K = np.concatenate([K, np.zeros((1, 1))], axis=1)
+    x, u = simulate(A, B[:, 1:], K, t, x0=x0, reference=reference)
+    return x, u[:, 0]
+
+
+def lane_change(
+    p: BenchmarkParameters, v: float, width: float = 3.0, duration: float = 3.0,
+    t_end: float = 12.0, K: Any = None, dt: float = 0.01,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A lane change: the reference path moves ``width`` [m] to the right.
+
+    The reference lateral position is a :func:`smooth_step` from 0 to
+    ``width`` between 1 s and ``1 + duration`` [s]; the controller is
+    ``K`` (default :func:`path_lqr` at ``v``).
+
+    Returns
+    -------
+    t, x, u, y_ref : numpy.ndarray
+        Times [s], states ``(len(t), 6)``, steer torque [N m] and the
+        reference lateral position [m].
+
+    Examples
+    --------
+    >>> import bikelib
+    >>> t, x, u, y_ref = lane_change(bikelib.benchmark(), 5.0)
+    >>> round(float(x[-1, 5]), 2), bool(x[:, 1].min() < 0)
+    (3.0, True)
+    """
+    t = np.arange(0.0, t_end + dt / 2, dt)
+    r = np.zeros((t.size, 6))
+    r[:, 5] = width * smooth_step(t, 1.0, duration)
+    x, u = _run(p, v, K, t, True, reference=r)
+    return t, x, u, r[:, 5]
+
+
+def turn(
+    p: BenchmarkParameters, v: float, heading: float = np.radians(20.0),
+    duration: float = 3.0, t_end: float = 12.0, K: Any = None, dt: float = 0.01,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A turn to a new ``heading`` [rad] (to the right for a positive one).
+
+    The reference heading is a :func:`smooth_step` over ``duration`` [s]
+    starting at 1 s; the controller (default :func:`path_lqr` without the
+    lateral position) does not try to hold a lateral position.
+
+    Returns
+    -------
+    t, x, u, psi_ref : numpy.ndarray
+        As :func:`lane_change`, with the reference heading [rad].
+
+    Examples
+    --------
+    >>> import bikelib
+    >>> t, x, u, psi_ref = turn(bikelib.benchmark(), 5.0)
+    >>> round(float(np.degrees(x[-1, 4])), 2)
+    20.0
+    """
+    t = np.arange(0.0, t_end + dt / 2, dt)
+    r = np.zeros((t.size, 6))
+    r[:, 4] = heading * smooth_step(t, 1.0, duration)
+    if K is None:
+        K = path_lqr(p, v, lateral=False)
+    x, u = _run(p, v, K, t, False, reference=r)
+    return t, x, u, r[:, 4]
+
+
+def push_recovery(
+    p: BenchmarkParameters, v: float, impulse: float = 5.0,
+    t_end: float = 8.0, K: Any = None, dt: float = 0.01,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""Recovery from a sideways push: a roll-torque impulse ``impulse`` [N m s].
+
+    A short push changes the generalised momentum by
+    :math:`M\Delta\dot q = (J, 0)`, so the motion starts from
+    :math:`\dot q = M^{-1}(J, 0)` at zero angles (a positive ``J`` rolls the
+    bicycle to the right). The controller is ``K`` (default
+    :func:`path_lqr`, which also brings the bicycle back to its path).
+
+    Returns
+    -------
+    t, x, u : numpy.ndarray
+        Times [s], states ``(len(t), 6)`` and steer torque [N m].
+
+    Examples
+    --------
+    >>> import bikelib
+    >>> t, x, u = push_recovery(bikelib.benchmark(), 5.0)
+    >>> bool(np.all(np.abs(x[-1]) < 1e-2))
+    True
+    """
+    t = np.arange(0.0, t_end + dt / 2, dt)
+    _, B = path_matrices(p, v)
+    x, u = _run(p, v, K, t, True, x0=impulse * B[:, 0])
+    return t, x, u
