@@ -18,7 +18,7 @@ from .parameters import BenchmarkParameters
 
 __all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS", "plot_manoeuvre",
            "plot_eigenvalues_vs_speed", "plot_stability_map", "plot_mode_shapes",
-           "draw_pose", "animate_motion", "draw_coordinates"]
+           "draw_pose", "animate_motion", "animation_html", "draw_coordinates"]
 
 #: rcParams of the book's figures (legible at the page width).
 STYLE: dict[str, Any] = {
@@ -439,6 +439,40 @@ def animate_motion(
         return axes
 
     return FuncAnimation(fig, frame, frames=len(t), interval=interval_ms)
+
+
+#: Plain characters for the animation controls, instead of an icon font from a CDN.
+_CONTROL_SYMBOLS = {
+    "fa-minus": "&minus;", "fa-plus": "+", "fa-fast-backward": "&#x23EE;",
+    "fa-step-backward": "&#x23F4;&#x23F4;", "fa-play fa-flip-horizontal": "&#x25C0;",
+    "fa-pause": "&#x23F8;", "fa-play": "&#x25B6;", "fa-step-forward": "&#x23F5;&#x23F5;",
+    "fa-fast-forward": "&#x23ED;",
+}
+
+
+def animation_html(anim: Any, **options: Any) -> str:
+    """An animation as self-contained HTML: ``anim.to_jshtml()`` without any web fetch.
+
+    Matplotlib's player links an icon font from a CDN; this replaces the link
+    and the icons by plain characters, so that the page works offline.
+
+    Parameters
+    ----------
+    anim
+        A :class:`matplotlib.animation.Animation`, e.g. from :func:`animate_motion`.
+    **options
+        Passed on to ``to_jshtml`` (e.g. ``default_mode="loop"``).
+
+    Returns
+    -------
+    str
+        HTML with the frames embedded.
+    """
+    import re
+
+    html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", anim.to_jshtml(**options))
+    return re.sub(r'<i class="fa (fa-[a-z-]+(?: fa-flip-horizontal)?)"></i>',
+                  lambda m: _CONTROL_SYMBOLS.get(m.group(1), "?"), html)
 
 
 def _angle_mark(ax: Any, centre: np.ndarray, radius: float, start_deg: float, end_deg: float,

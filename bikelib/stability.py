@@ -198,11 +198,11 @@ class CharacteristicSpeeds(NamedTuple):
     s_d: float
     """The double eigenvalue [1/s] at ``v_d``."""
     v_weave: float
-    """Weave speed [m/s]: the weave becomes stable (Hopf bifurcation)."""
+    """Weave speed [m/s], where the weave becomes stable (a Hopf bifurcation)."""
     omega_weave: float
     """Weave angular frequency [rad/s] at the weave speed."""
     v_capsize: float
-    """Capsize speed [m/s]: the capsize mode becomes unstable."""
+    """Capsize speed [m/s], where the capsize mode becomes unstable."""
 
 
 # The discriminant of a4 s^4 + a3 s^3 + a2 s^2 + a1 s + a0 as a sum of
