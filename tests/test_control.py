@@ -182,3 +182,30 @@ def test_bad_names_are_refused(p):
         bc.unobservable_speeds(p, "gps")
     with pytest.raises(ValueError, match="v_range"):
         bc.uncontrollable_speeds(p, "T_delta", v_range=(5.0, 1.0))
+
+
+def test_bryson_weights():
+    np.testing.assert_array_equal(bc.bryson_weights(0.5, np.inf), np.diag([4.0, 0.0]))
+    with pytest.raises(ValueError, match="maxima"):
+        bc.bryson_weights(0.0)
+
+
+def test_gain_margins_of_lqr_and_observer(p):
+    """LQR state feedback tolerates any gain increase and reduction to 1/2."""
+    v = np.array([1.0, 3.0, 5.0, 8.0])
+    A, B = bikelib.state_matrices(p, v)
+    b = B[..., 1:]
+    K = bc.lqr_schedule(p, v, np.diag([30.0, 30.0, 0.0, 0.0]), 0.01)
+    lo, hi = bc.input_gain_margins(A, b, K)
+    assert np.all(lo <= 0.5 + 0.01) and np.all(np.isinf(hi))
+    # the same factor applied by hand: just inside / outside the lower margin
+    for k in range(v.size):
+        if lo[k] > 0.02:
+            assert np.max(np.linalg.eigvals(A[k] - 1.02 * lo[k] * b[k] @ K[k]).real) < 0
+            assert np.max(np.linalg.eigvals(A[k] - 0.98 * lo[k] * b[k] @ K[k]).real) > 0
+    C = bc.output_matrix(["delta", "phi_dot"])
+    L = np.swapaxes(bc.lqr_gains(np.swapaxes(A, -1, -2), C.T, B @ np.swapaxes(B, -1, -2), 1e-4 * np.eye(2)), -1, -2)
+    lo_o, hi_o = bc.input_gain_margins(A, b, K, C, L)
+    assert np.all(lo_o < 1) and np.all(hi_o > 1)
+    with pytest.raises(ValueError, match="nominal loop"):
+        bc.input_gain_margins(A, b, np.zeros_like(K))

@@ -71,3 +71,33 @@ def test_bad_input_is_refused():
         bm.simulate(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), [0.0, 1.0], reference=np.zeros((3, 2)))
     with pytest.raises(ValueError, match="need at least two increasing times"):
         bm.simulate(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), [1.0, 0.0])
+
+
+def test_path_lqr_integrator_gain_and_stability(p):
+    """The gain on the final integrator state is sqrt(q/r) = TORQUE_MAX / its maximum."""
+    v = np.linspace(0.5, 10.0, 40)
+    K6 = bm.path_lqr(p, v)
+    np.testing.assert_allclose(-K6[:, 0, 5], bm.TORQUE_MAX / bm.MAXIMA["y"], rtol=1e-9)
+    K5 = bm.path_lqr(p, v, lateral=False)
+    np.testing.assert_allclose(-K5[:, 0, 4], bm.TORQUE_MAX / bm.MAXIMA["psi"], rtol=1e-9)
+    A, B = bm.path_matrices(p, v)
+    assert np.all(np.linalg.eigvals(A - B[:, :, 1:] @ K6).real < 0)
+    with pytest.raises(ValueError, match="maxima has keys \\['yaw'\\]"):
+        bm.path_lqr(p, 5.0, maxima={"yaw": 0.1})
+
+
+def test_manoeuvre_helpers(p):
+    # push recovery is linear in the impulse and returns to the path
+    _, x1, u1 = bm.push_recovery(p, 4.0, impulse=1.0)
+    _, x5, u5 = bm.push_recovery(p, 4.0, impulse=5.0)
+    np.testing.assert_allclose(x5, 5 * x1, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(u5, 5 * u1, rtol=1e-9, atol=1e-12)
+    assert x1[0, 2] > 0 and np.all(np.abs(x1[-1]) < 1e-3)   # rolls right, recovers
+    # the initial roll rate is M^-1 (J, 0)
+    M = bikelib.canonical_matrices(p)[0]
+    np.testing.assert_allclose(x1[0, 2:4], np.linalg.solve(M, [1.0, 0.0]), rtol=1e-12)
+    # a turn reaches its heading, countersteering first
+    t, x, u, psi_ref = bm.turn(p, 5.0, heading=np.radians(20.0))
+    assert abs(x[-1, 4] - np.radians(20.0)) < 1e-3 and x[:, 1].min() < 0
+    with pytest.raises(ValueError, match="one speed"):
+        bm.lane_change(p, [4.0, 5.0])
