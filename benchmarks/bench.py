@@ -9,7 +9,7 @@ import timeit
 import numpy as np
 
 import bikelib
-from bikelib import stability
+from bikelib import control, stability
 
 
 def best_ms(stmt, number: int, repeat: int = 7) -> float:
@@ -36,6 +36,11 @@ def main() -> None:
          best_ms(lambda: stability.explorer_state(p.replace(mB=60.0), np.linspace(0, 10, 201)), 20)),
         ("stable_range_sweep, 400 values of m_B", best_ms(lambda: stability.stable_range_sweep(
             p, "mB", np.linspace(30, 200, 400)), 50)),
+        # chapter 3 (control); target: gain schedule over 100 speeds <= 1 s
+        ("LQR gain schedule, 100 speeds (batched Hamiltonian)",
+         best_ms(lambda: control.lqr_schedule(p, np.linspace(0.5, 10, 100), np.eye(4), 1.0), 20)),
+        ("uncontrollable_speeds (steer torque, exact)",
+         best_ms(lambda: control.uncontrollable_speeds(p, "T_delta"), 20)),
     ]
     width = max(len(name) for name, _ in rows)
     for name, ms in rows:
