@@ -5,6 +5,9 @@ parts:
     numbered: true
     chapters:
       - file: notebooks/01_benchmark_bicycle
+      - file: notebooks/02_linear_model
+      - file: notebooks/03_symbolic_derivation
+      - file: notebooks/04_thesis_errata
   - caption: Stability
     numbered: true
     chapters:

@@ -23,7 +23,7 @@ __all__ = [
     "dependence_table",
 ]
 
-#: LaTeX symbols of the intermediate quantities (keys: ``QUANTITY_NAMES``).
+#: LaTeX symbols of the intermediate quantities, keyed by the names of ``QUANTITY_NAMES``.
 QUANTITY_LATEX: dict[str, str] = {
     "mT": "m_T", "xT": "x_T", "zT": "z_T",
     "ITxx": "I_{Txx}", "ITxz": "I_{Txz}", "ITzz": "I_{Tzz}",
@@ -61,6 +61,8 @@ def symbolic_quantities(p: Any = None) -> dict[str, sm.Expr]:
     p
         A namespace of symbols (default :func:`parameter_symbols`).
 
+    Examples
+    --------
     >>> q = symbolic_quantities()
     >>> q["mT"]
     m_B + m_F + m_H + m_R
@@ -161,6 +163,8 @@ def exact_matrices(digits: int = 30) -> dict[str, sm.Matrix]:
     digits
         Significant digits, at least 15.
 
+    Examples
+    --------
     >>> exact_matrices(20)["K2"][0, 1]
     76.597345895732221519
     """
@@ -232,11 +236,12 @@ def parameter_dependence(expr: sm.Expr, p: Any = None) -> frozenset[str]:
     name_of = {getattr(p, n): n for n in PARAMETER_NAMES}
     subs = _benchmark_floats(tuple(getattr(p, n) for n in PARAMETER_NAMES))
     expr = sm.sympify(expr)
+    strangers = sorted(map(str, expr.free_symbols - set(name_of)))
+    if strangers:
+        raise ValueError(f"expr contains {', '.join(strangers)}: not parameter symbols")
     base = expr.xreplace(subs)
     found = set()
     for sym in expr.free_symbols:
-        if sym not in name_of:
-            raise ValueError(f"expr contains {sym!r}: not a parameter symbol")
         moved = expr.xreplace({**subs, sym: subs[sym] * (1 + sm.Float("1e-6", 30))})
         if abs(moved - base) > 1e-20 * (1 + abs(base)) or sm.simplify(sm.diff(expr, sym)) != 0:
             found.add(name_of[sym])

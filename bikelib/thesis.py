@@ -47,6 +47,7 @@ from .model import _as_array, _speeds, canonical_matrices, intermediate_quantiti
 __all__ = [
     "THESIS_TABLE_1",
     "THESIS_PARAMETER_COUNT",
+    "THESIS_TABLE_2",
     "MISPRINTS",
     "thesis_quantities",
     "thesis_matrices",
@@ -69,6 +70,14 @@ THESIS_TABLE_1: dict[str, float] = {
 
 #: The number of parameters the thesis' section 1.2 says define the model.
 THESIS_PARAMETER_COUNT = 25
+
+#: The thesis' Table 2 as printed, the self-stable speed range (start, end)
+#: [m/s] keyed by the rear frame mass ``mB`` [kg].
+THESIS_TABLE_2: dict[float, tuple[float, float]] = {
+    50.0: (3.75, 5.06),
+    85.0: (4.30, 6.03),
+    180.0: (5.55, 8.10),
+}
 
 
 def _itxx_as_printed(p: Any, q: dict[str, Any]) -> Any:

@@ -94,7 +94,7 @@ def test_dependence_ignores_a_symbol_that_cancels():
     p = symbolic.parameter_symbols()
     expr = p.mB * p.w / p.w + p.c - p.c * (1 + p.mR) + p.c * p.mR  # only mB survives
     assert symbolic.parameter_dependence(expr) == {"mB"}
-    with pytest.raises(ValueError, match="not a parameter symbol"):
+    with pytest.raises(ValueError, match="expr contains q: not parameter symbols"):
         symbolic.parameter_dependence(sm.Symbol("q") + p.w)
 
 
