@@ -262,6 +262,30 @@ def book_files(src: Path = ROOT) -> Iterator[Path]:
             yield rel
 
 
+def _toc_entries(entries: list) -> Iterator[str]:
+    for entry in entries:
+        if "file" in entry:
+            yield entry["file"]
+        for key in ("parts", "chapters", "sections"):
+            yield from _toc_entries(entry.get(key, []))
+
+
+def toc_documents(src: Path = ROOT) -> list[Path]:
+    """The documents of the book's ``_toc.yml`` (relative paths with suffix), in order.
+
+    These are the pages that are built, so the ones searched for leaks.
+    """
+    import yaml
+
+    toc = yaml.safe_load((Path(src) / "_toc.yml").read_text(encoding="utf-8"))
+    docs = []
+    for name in [toc["root"], *_toc_entries(toc.get("parts", []) + toc.get("chapters", []))]:
+        found = [Path(name).with_suffix(sfx) for sfx in (".ipynb", ".md")
+                 if (Path(src) / name).with_suffix(sfx).exists()]
+        docs += found[:1]
+    return docs
+
+
 def student_version(path: Path) -> tuple[bytes, list[str]]:
     """The student edition's bytes of one source file, and the solution sources it drops."""
     data = path.read_bytes()
@@ -442,12 +466,10 @@ def find_leaks(site: Path, fragments_: Iterable[str]) -> dict[str, list[str]]:
 
 
 def solutions_and_rest(src: Path = ROOT) -> tuple[list[str], str]:
-    """Sources of every solution of the book, and the normalised text of all the rest."""
+    """Sources of every solution of the book's pages, and the normalised text of all the rest."""
     solutions, rest = [], []
-    for rel in book_files(src):
+    for rel in toc_documents(src):
         path = Path(src) / rel
-        if rel.suffix not in (".ipynb", ".md"):
-            continue
         data, removed = student_version(path)
         solutions += removed
         rest.append(data.decode("utf-8"))

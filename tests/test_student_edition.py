@@ -105,6 +105,13 @@ def test_the_books_notebooks_follow_the_solution_convention():
     assert se.lint_book(ROOT) == []
 
 
+def test_toc_documents_are_the_built_pages():
+    docs = se.toc_documents(ROOT)
+    assert docs[0] == Path("book/intro.md")
+    assert Path("book/instructors.md") in docs and Path("notebooks/notation.ipynb") in docs
+    assert se.toc_documents(FIXTURE) == [Path("intro.md"), Path("exercises.ipynb")]
+
+
 def test_student_sources_are_written_only_when_changed(tmp_path):
     dest = tmp_path / "copy"
     first = se.write_student_sources(FIXTURE, dest)
@@ -174,15 +181,18 @@ def test_student_edition_of_the_book_leaks_no_solution():
     frags = se.distinctive_fragments(solutions, rest)
     assert frags or not solutions, "the solutions have distinctive lines to search for"
     assert se.find_leaks(out / "_build", frags) == {}
-    # positive control: the exercise statements are in the student site
-    statements = set()
-    for rel in se.book_files(ROOT):
-        if rel.suffix == ".ipynb":
-            nb = nbformat.read(ROOT / rel, as_version=4)
-            for cell in nb.cells:
-                if cell.cell_type == "markdown" and se.exercise_labels(cell.source):
-                    statements |= {f for f in se.fragments(cell.source) if len(f) >= 16}
-    assert set(se.find_leaks(se.html_dir(out), statements)) == statements
+    # positive control: every exercise statement of the book is found in the student site
+    html_text = "\n".join(se.site_text(page) for page in se.html_dir(out).rglob("*.html"))
+    unseen = []
+    for rel in se.toc_documents(ROOT):
+        if rel.suffix != ".ipynb":
+            continue
+        for cell in nbformat.read(ROOT / rel, as_version=4).cells:
+            if cell.cell_type == "markdown" and se.exercise_labels(cell.source):
+                pieces = [f for f in se.fragments(cell.source) if len(f) >= 16]
+                if not any(f in html_text for f in pieces):
+                    unseen += se.exercise_labels(cell.source)
+    assert not unseen, f"exercises missing from the student site: {unseen}"
     for page in (se.html_dir(out) / "_sources").rglob("*.ipynb"):
         nb = nbformat.read(page, as_version=4)
         assert not [c for c in nb.cells if "solution" in c.metadata.get("tags", [])], page
