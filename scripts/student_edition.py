@@ -482,14 +482,14 @@ def html_dir(out: Path) -> Path:
     return Path(out) / "_build" / "html"
 
 
-def build(copy_dir: Path = DEFAULT_COPY, out: Path = DEFAULT_OUT) -> None:
-    """Build the student sources with the book's command; raise if the build fails."""
+def build(copy_dir: Path = DEFAULT_COPY, out: Path = DEFAULT_OUT) -> int:
+    """Build the student sources with the book's command; return its exit status."""
     jb = Path(sys.executable).with_name("jupyter-book")
     command = [str(jb) if jb.exists() else "jupyter-book", "build", str(copy_dir),
                "-W", "-n", "--keep-going", "--path-output", str(out)]
     env = {**os.environ, "MPLBACKEND": os.environ.get("MPLBACKEND", "Agg")}
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
-    subprocess.run(command, check=True, env=env)
+    return subprocess.run(command, env=env).returncode
 
 
 def verify(src: Path = ROOT, out: Path = DEFAULT_OUT) -> dict[str, list[str]]:
@@ -524,7 +524,10 @@ def main(argv: list[str] | None = None) -> int:
           f"{len(edition.deleted)} stale file(s) deleted")
     if args.no_build:
         return 0
-    build(args.copy, args.out)
+    status = build(args.copy, args.out)
+    if status:
+        print(f"student edition: the build of {args.copy} failed (exit status {status})", file=sys.stderr)
+        return status
     leaks = verify(args.src, args.out)
     for frag, where in leaks.items():
         print(f"LEAK: {frag!r} in {', '.join(where)}", file=sys.stderr)
