@@ -58,6 +58,7 @@ __all__ = [
     "NonlinearWhipple",
     "derive",
     "numeric_model",
+    "upright_mass_matrix",
     "pitch_angle",
     "initial_state",
     "forward_speed",
@@ -230,6 +231,35 @@ def derive() -> NonlinearWhipple:
         speed=clean(speed), potential=clean(potential), seconds=0.0,
     )
     return dataclasses.replace(model, seconds=time.perf_counter() - start)
+
+
+def upright_mass_matrix() -> sm.Matrix:
+    r"""The linearised mass matrix :math:`M` of the nonlinear model, symbolically.
+
+    At the upright, straight configuration (all coordinates zero) the
+    constraints :math:`A u = 0` are solved symbolically for the dependent
+    speeds, :math:`u = P\,[\dot\phi, \dot\theta_R, \dot\delta]`, and
+    :math:`P^T M_u P` is Kane's mass matrix of the independent speeds; its roll
+    and steer block is :math:`M`. Unsimplified (compare with
+    :func:`bikelib.symbolic.symbolic_matrices` by simplifying the difference).
+
+    Examples
+    --------
+    >>> M = upright_mass_matrix()
+    >>> M.shape, M.is_symmetric()
+    ((2, 2), True)
+    """
+    model = derive()
+    upright = {q: 0 for q in model.q}
+    A = model.constraint.subs(upright)
+    dependent = -A[:, list(_DEPENDENT)].LUsolve(A[:, list(_INDEPENDENT)])
+    P = sm.zeros(6, 3)
+    for k, i in enumerate(_INDEPENDENT):
+        P[i, k] = 1
+    for k, i in enumerate(_DEPENDENT):
+        P[i, :] = dependent[k, :]
+    reduced = P.T * model.mass_matrix.subs(upright) * P
+    return reduced.extract([0, 2], [0, 2])
 
 
 @dataclasses.dataclass(frozen=True)

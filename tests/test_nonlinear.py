@@ -1,0 +1,142 @@
+"""The nonlinear Whipple bicycle (bikelib.nonlinear) against the linear benchmark."""
+
+import numpy as np
+import pytest
+
+import bikelib
+from bikelib import nonlinear as nl
+
+
+@pytest.fixture(scope="module")
+def model():
+    """Derive and lambdify once for the whole module (functools.cache inside)."""
+    return nl.derive(), nl.numeric_model()
+
+
+def test_derivation_is_fast_enough(model):
+    derived, numeric = model
+    assert derived.seconds + numeric.seconds < 120.0
+    assert derived.mass_matrix.shape == (6, 6)
+    # Kane's mass matrix is symmetric and positive definite (checked at a state)
+    p = list(bikelib.benchmark().to_dict().values())
+    q, u = [0, 0, 0.1, 0.3, -0.01, 1.0, 0.4, 2.0], [0.1, 0.2, 0.0, -12.0, 0.5, -14.0]
+    Mu = np.array(numeric.mass_matrix(q, u, [0, 0], p), dtype=float).reshape(6, 6)
+    np.testing.assert_allclose(Mu, Mu.T, rtol=1e-13, atol=1e-13)
+    assert np.linalg.eigvalsh(Mu).min() > 0
+
+
+@pytest.mark.slow
+def test_linearised_matrices_equal_benchmark(model):
+    p = bikelib.benchmark()
+    for mine, ref in zip(nl.linearised_matrices(p), bikelib.canonical_matrices(p)):
+        np.testing.assert_allclose(mine, ref, rtol=0, atol=1e-10)
+    # published values of the benchmark (Meijaard et al. 2007, eq. 5.3)
+    M, C1, K0, K2 = nl.linearised_matrices(p)
+    np.testing.assert_allclose(M, [[80.81722, 2.31941332208709], [2.31941332208709, 0.29784188199686]],
+                               rtol=0, atol=1e-10)
+    np.testing.assert_allclose(K2, [[0, 76.59734589573222], [0, 2.65431523794604]], rtol=0, atol=1e-10)
+
+
+@pytest.mark.slow
+def test_linearised_matrices_equal_closed_form_at_random_bicycles(model, random_bicycles):
+    bikes = random_bicycles[:6]
+    mats = nl.linearised_matrices(bikes)  # one batched evaluation
+    for mine, name in zip(mats, ("M", "C1", "K0", "K2")):
+        ref = np.stack([bikelib.canonical_matrices(b)[("M", "C1", "K0", "K2").index(name)]
+                        for b in bikes])
+        assert np.abs(mine - ref).max() < 1e-10, name
+
+
+def test_pitch_solves_the_holonomic_constraint(model):
+    p = bikelib.benchmark()
+    _, num = model
+    assert abs(float(nl.pitch_angle(p))) < 1e-15
+    roll = np.array([0.3, -0.3, 0.0, 0.5])
+    steer = np.array([0.2, -0.2, 0.6, -0.4])
+    theta = nl.pitch_angle(p, roll, steer)
+    assert theta[0] == pytest.approx(theta[1], abs=1e-14)  # mirror symmetry
+    q = [0, 0, 0, roll, theta, 0, steer, 0]
+    gap = num.holonomic(q, [0] * 6, [0, 0], list(p.to_dict().values()))[0]
+    assert np.abs(gap).max() < 1e-14
+    # Steering with zero roll lowers the front of a bicycle with positive
+    # trail: the rear frame pitches nose down (negative pitch about y).
+    assert theta[2] < 0
+
+
+def test_pitch_refuses_a_flat_bicycle(model):
+    with pytest.raises(ValueError, match=r"roll = .*must lie in \(-pi/2, pi/2\)"):
+        nl.pitch_angle(bikelib.benchmark(), 2.0, 0.0)
+
+
+def test_state_shape_is_checked(model):
+    with pytest.raises(ValueError, match="x has shape \\(4,\\): the state has 11 entries"):
+        nl.state_derivative(bikelib.benchmark(), np.zeros(4))
+
+
+def test_upright_straight_running_is_an_equilibrium(model):
+    p = bikelib.benchmark()
+    x = nl.initial_state(p, 4.0)
+    xd = nl.state_derivative(p, x)
+    assert xd[0] == pytest.approx(4.0, abs=1e-12)  # the rear contact moves at v along x
+    assert np.abs(xd[[1, 2, 3, 4, 6, 8, 9, 10]]).max() < 1e-12
+    assert x[9] == pytest.approx(-4.0 / p.rR)
+
+
+def test_energy_is_conserved(model):
+    """The rolling constraints do no work: a check independent of the benchmark."""
+    p = bikelib.benchmark()
+    sim = nl.simulate(p, 4.6, np.linspace(0.0, 3.0, 31), roll=0.05, steer=-0.05,
+                      roll_rate=0.3)
+    e = nl.energy(p, sim.x)
+    assert not sim.fell
+    assert np.ptp(e) < 1e-8 * abs(e[0])
+    assert sim.max_ground_gap < 1e-9
+    # and the speed does change: the nonlinear model is not the linear one
+    assert np.ptp(sim.speed) > 1e-3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("v", [3.0, 5.0, 7.0])  # below, inside and above the stable range
+def test_small_disturbance_follows_the_linear_model(model, v):
+    p = bikelib.benchmark()
+    t = np.linspace(0.0, 2.0, 41)
+    sim = nl.simulate(p, v, t, roll_rate=1e-4)
+    lin = nl.linear_response(p, v, sim.linear_state[:, 0], t)
+    scale = np.abs(lin).max(axis=1)
+    assert np.all(np.abs(sim.linear_state - lin).max(axis=1) < 1e-3 * scale)
+
+
+@pytest.mark.slow
+def test_linearisation_error_is_second_order(model):
+    """Halving a disturbance quarters the relative error of the linear model.
+
+    The bicycle is mirror symmetric, so roll and steer enter the equations
+    as odd functions: there are no quadratic terms, the first nonlinear one
+    is cubic, and the relative error of the linear model grows with the
+    square of the disturbance.
+    """
+    p = bikelib.benchmark()
+    t = np.linspace(0.0, 2.0, 41)
+    errors = []
+    for kick in (0.1, 0.05):
+        sim = nl.simulate(p, 5.0, t, roll_rate=kick)
+        lin = nl.linear_response(p, 5.0, sim.linear_state[:, 0], t)
+        errors.append(np.abs(sim.roll - lin[0]).max() / np.abs(lin[0]).max())
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.05)
+
+
+def test_linear_response_matches_eigenvalues():
+    p = bikelib.benchmark()
+    v = 5.0
+    x = nl.linear_response(p, v, [0.0, 0.0, 1.0, 0.0], [0.0, 2.0])
+    A, _ = bikelib.state_matrices(p, v)
+    from scipy.linalg import expm
+
+    np.testing.assert_allclose(x[:, 1], expm(2.0 * A) @ [0, 0, 1, 0], rtol=1e-12)
+    with pytest.raises(ValueError, match="x0 has shape"):
+        nl.linear_response(p, v, [0.0, 1.0], [0.0, 1.0])
+
+
+def test_simulate_checks_times(model):
+    with pytest.raises(ValueError, match="output times must increase from 0"):
+        nl.simulate(bikelib.benchmark(), 5.0, [1.0, 2.0])
