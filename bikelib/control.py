@@ -48,7 +48,7 @@ __all__ = [
     "input_gain_margins",
 ]
 
-#: Sensors by name: the state each one measures (a row of ``C``).
+#: The index of the state that each named sensor measures (a row of ``C``).
 SENSORS = {name: k for k, name in enumerate(STATE_NAMES)}
 
 
