@@ -177,7 +177,9 @@ def draw_bicycle(p: BenchmarkParameters, ax: Any = None, annotate: bool = True) 
         top = geo["axis_ground"] + 0.6 * u
         ax.plot([geo["axis_ground"][0]] * 2, [0, 0.6 * np.cos(p.lam) + 0.05], ":", color="0.5", lw=1)
         ax.add_patch(Arc(geo["axis_ground"], 0.8, 0.8, theta1=90, theta2=90 + np.degrees(p.lam), lw=1))
-        ax.text(top[0] + 0.03, 0.45, r"$\lambda$", ha="center")
+        mid = np.pi / 2 + p.lam / 2  # label between the vertical and the steer axis
+        ax.text(*(geo["axis_ground"] + 0.5 * np.array([np.cos(mid), np.sin(mid)])), r"$\lambda$",
+                ha="center", va="center")
     ax.set_aspect("equal")
     ax.set_xlabel("x, forward from the rear contact [m]")
     ax.set_ylabel("height [m]")
