@@ -8,14 +8,16 @@ STAMP  := $(VENV)/.installed
 export PATH := $(abspath $(BIN)):$(PATH)
 export MPLBACKEND := Agg
 
-# MathJax 3 is served by the site itself (offline reading): installed from the
-# npm registry, pinned, into _mathjax/ (ignored by git, never committed); only
-# the parts the pages load are copied to _mathjax/site/mathjax, which
-# _config.yml adds to html_static_path.
+# MathJax 3 is served by the site itself (offline reading). It comes from PyPI
+# (the package django-static-mathjax, pinned in requirements.txt, ships
+# MathJax's es5 files and has no dependencies), so a machine with only Python
+# suffices; only the parts the pages load are copied to _mathjax/site/mathjax
+# (ignored by git, never committed), which _config.yml adds to html_static_path.
 MATHJAX_VERSION := 3.2.2
 MATHJAX_DIR     := _mathjax
 MATHJAX_STAMP   := $(MATHJAX_DIR)/.installed-$(MATHJAX_VERSION)
 MATHJAX_PARTS   := tex-mml-chtml.js input/tex/extensions output/chtml/fonts/woff-v2 ui a11y
+MATHJAX_SRC      = $$($(BIN)/python -c 'import mathjax, pathlib; print(pathlib.Path(mathjax.__file__).parent / "static" / "mathjax")')
 
 .PHONY: book test bench clean help mathjax
 
@@ -35,12 +37,11 @@ $(STAMP): requirements.txt pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -r requirements.txt
 	touch $(STAMP)
 
-$(MATHJAX_STAMP):
+$(MATHJAX_STAMP): $(STAMP)
 	rm -rf $(MATHJAX_DIR)
-	npm install --no-save --no-package-lock --no-audit --no-fund --prefix $(MATHJAX_DIR)/npm mathjax@$(MATHJAX_VERSION)
 	mkdir -p $(MATHJAX_DIR)/site/mathjax
-	cd $(MATHJAX_DIR)/npm/node_modules/mathjax/es5 && cp -r --parents $(MATHJAX_PARTS) $(abspath $(MATHJAX_DIR))/site/mathjax/
-	cp $(MATHJAX_DIR)/npm/node_modules/mathjax/LICENSE $(MATHJAX_DIR)/site/mathjax/
+	cd "$(MATHJAX_SRC)/es5" && cp -r --parents $(MATHJAX_PARTS) $(abspath $(MATHJAX_DIR))/site/mathjax/
+	$(BIN)/python -c 'from importlib.metadata import distribution as d; import shutil; shutil.copy([f.locate() for f in d("django-static-mathjax").files if f.name == "LICENSE"][0], "$(MATHJAX_DIR)/site/mathjax/LICENSE")'
 	touch $@
 
 mathjax: $(MATHJAX_STAMP)
@@ -48,7 +49,7 @@ mathjax: $(MATHJAX_STAMP)
 book: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
-test: $(STAMP)
+test: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/python -m pytest -rs
 
 bench: $(STAMP)

@@ -58,7 +58,7 @@ sphinx:
     autodoc_typehints: description
     napoleon_use_rtype: false
     # Offline site: MathJax is served from the site itself (`make mathjax`,
-    # run by `make book`, installs it from npm into _mathjax/site/mathjax),
+    # run by `make book`, copies it from the PyPI package django-static-mathjax into _mathjax/site/mathjax),
     # never from a CDN. The path is relative to _static/.
     html_static_path: [_mathjax/site]
     mathjax_path: mathjax/tex-mml-chtml.js

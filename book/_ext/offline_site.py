@@ -39,7 +39,7 @@ def check_mathjax(app: Sphinx, config: Config) -> None:
         raise ConfigError(
             f"mathjax_path = {path!r} is not in html_static_path "
             f"{list(config.html_static_path)}: run `make mathjax` (make book does it) "
-            "to install the site's own copy of MathJax from npm")
+            "to copy the site's own MathJax (from the requirements) into place")
 
 
 def inline_figures(app: Sphinx, config: Config) -> None:
