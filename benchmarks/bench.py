@@ -10,6 +10,7 @@ import numpy as np
 
 import bikelib
 from bikelib import control, stability
+from bikelib.plotting import EigenvalueExplorerFigure
 
 
 def best_ms(stmt, number: int, repeat: int = 7) -> float:
@@ -17,10 +18,20 @@ def best_ms(stmt, number: int, repeat: int = 7) -> float:
     return 1e3 * min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
 
 
+SPEEDS_201 = np.linspace(0.0, 10.0, 201)
+
+
+def _explorer_redraw(view: EigenvalueExplorerFigure, bike: bikelib.BenchmarkParameters) -> bytes:
+    """One explorer update as the notebook does it: compute, update, render PNG."""
+    view.update(*stability.explorer_state(bike, SPEEDS_201), 5.0)
+    return view.png()
+
+
 def main() -> None:
     p = bikelib.benchmark()
     v1k = np.linspace(0.0, 10.0, 1_000)
     v100k = np.linspace(0.0, 10.0, 100_000)
+    view = EigenvalueExplorerFigure(*stability.explorer_state(p, SPEEDS_201), 5.0)
     rows = [
         ("canonical_matrices", best_ms(lambda: bikelib.canonical_matrices(p), 200)),
         ("eigenvalues, 1,000 speeds (batched)", best_ms(lambda: bikelib.eigenvalues(p, v1k), 20)),
@@ -34,6 +45,8 @@ def main() -> None:
                                                  np.linspace(30, 200, 200)), 1, repeat=3)),
         ("explorer update (track_modes 201 speeds + stable range)",
          best_ms(lambda: stability.explorer_state(p.replace(mB=60.0), np.linspace(0, 10, 201)), 20)),
+        ("explorer update with redraw (computation + PNG of the figure), target <= 100 ms",
+         best_ms(lambda: _explorer_redraw(view, p.replace(mB=60.0)), 5, repeat=3)),
         ("stable_range_sweep, 400 values of m_B", best_ms(lambda: stability.stable_range_sweep(
             p, "mB", np.linspace(30, 200, 400)), 50)),
         # chapter 3 (control); target: gain schedule over 100 speeds <= 1 s

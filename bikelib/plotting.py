@@ -602,3 +602,88 @@ def draw_coordinates(p: BenchmarkParameters, axes: Any = None, phi: float = 0.25
     top.set_ylabel("y, to the right [m]")
     top.set_title("from above")
     return axes
+
+
+class EigenvalueExplorerFigure:
+    """Eigenvalues against speed (real and imaginary panels) that redraw fast.
+
+    The figure is drawn once by :func:`plot_eigenvalues_vs_speed`; an
+    :meth:`update` only replaces the data of its lines, of the shaded
+    self-stable band and of the marker of the current speed, which is what
+    keeps an interactive explorer's redraw well under 100 ms. It uses a
+    :class:`matplotlib.figure.Figure` directly, so it leaves pyplot's state
+    alone.
+
+    Parameters
+    ----------
+    modes
+        A :class:`bikelib.stability.TrackedModes` for the first picture.
+    stable
+        ``(v_weave, v_capsize)`` [m/s] to shade, or ``None``.
+    v
+        The speed to mark [m/s].
+    title
+        The figure's title.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bikelib import benchmark
+    >>> from bikelib.stability import explorer_state
+    >>> modes, rng = explorer_state(benchmark(), np.linspace(0, 10, 51))
+    >>> view = EigenvalueExplorerFigure(modes, rng, 5.0, "benchmark")
+    >>> modes2, rng2 = explorer_state(benchmark().replace(mB=50.0), modes.speeds)
+    >>> view.update(modes2, rng2, 4.0, "light frame")
+    >>> view.band.get_x() == rng2.v_weave, len(view.png()) > 1000
+    (True, True)
+    """
+
+    def __init__(self, modes: Any, stable: Any, v: float, title: str = "") -> None:
+        from matplotlib.figure import Figure
+
+        with style():
+            # a fixed layout and fixed legend places: no layout search per redraw
+            self.figure = Figure(figsize=(9.0, 3.6))
+            self.figure.subplots_adjust(left=0.09, right=0.98, bottom=0.14, top=0.88, wspace=0.25)
+            self.ax_re, self.ax_im = self.figure.subplots(1, 2)
+            plot_eigenvalues_vs_speed(modes, "real", None, ax=self.ax_re)
+            plot_eigenvalues_vs_speed(modes, "imag", None, ax=self.ax_im)
+        # plot_eigenvalues_vs_speed draws the mode lines first, in mode order
+        self._lines = {"real": self.ax_re.lines[:4], "imag": self.ax_im.lines[:3]}
+        self.band = self.ax_re.axvspan(0.0, 0.0, color="0.85", zorder=0, label="self-stable")
+        self._band_im = self.ax_im.axvspan(0.0, 0.0, color="0.85", zorder=0)
+        self._marks = [ax.axvline(v, color="k", ls="--", lw=1) for ax in (self.ax_re, self.ax_im)]
+        self.ax_re.set_ylim(-10.0, 10.0)
+        self.ax_re.legend(loc="upper right", fontsize=9)
+        self.ax_im.legend(loc="upper left", fontsize=9)
+        self._title = self.figure.suptitle(title)
+        self.update(modes, stable, v, title)
+
+    def update(self, modes: Any, stable: Any, v: float, title: str = "") -> None:
+        """Show new tracked modes, stable band ``(v_weave, v_capsize)`` or ``None``, speed, title."""
+        re = modes.eigenvalues.real
+        im = np.abs(modes.eigenvalues.imag)
+        for line, column in zip(self._lines["real"], re.T):
+            line.set_data(modes.speeds, column)
+        # imaginary panel: one weave line (non-negative member), capsize, caster
+        for line, column in zip(self._lines["imag"], (im[:, 0], im[:, 2], im[:, 3])):
+            line.set_data(modes.speeds, column)
+        self.ax_im.set_ylim(-0.5, max(1.0, 1.1 * float(im.max())))
+        lo, hi = (0.0, 0.0) if stable is None else (stable[0], min(stable[1], modes.speeds[-1]))
+        for band in (self.band, self._band_im):
+            band.set_x(lo)
+            band.set_width(hi - lo)
+        for mark in self._marks:
+            mark.set_xdata([v, v])
+        self._title.set_text(title)
+
+    def png(self) -> bytes:
+        """The figure rendered as PNG (what a notebook displays)."""
+        import io
+
+        buffer = io.BytesIO()
+        self.figure.savefig(buffer, format="png")
+        return buffer.getvalue()
+
+    def _repr_png_(self) -> bytes:
+        return self.png()

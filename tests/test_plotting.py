@@ -1,0 +1,39 @@
+"""Plot helpers: they draw what they are given and leave pyplot alone."""
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+
+import bikelib
+from bikelib.plotting import EigenvalueExplorerFigure, draw_bicycle, style
+from bikelib.stability import explorer_state
+
+SPEEDS = np.linspace(0.0, 10.0, 101)
+
+
+def test_explorer_figure_update_shows_the_new_bicycle():
+    p = bikelib.benchmark()
+    figures_before = plt.get_fignums()
+    view = EigenvalueExplorerFigure(*explorer_state(p, SPEEDS), 5.0, "benchmark")
+    assert plt.get_fignums() == figures_before  # no pyplot figure was created
+    light = p.replace(mB=50.0)
+    modes, rng = explorer_state(light, SPEEDS)
+    view.update(modes, rng, 3.0, "light")
+    for line, column in zip(view.ax_re.lines[:4], modes.eigenvalues.real.T):
+        np.testing.assert_array_equal(line.get_ydata(), column)
+    assert view.band.get_x() == rng.v_weave
+    assert view.band.get_width() == rng.v_capsize - rng.v_weave
+    assert view._title.get_text() == "light"
+    # a bicycle with no stable speed: no band
+    view.update(*explorer_state(p.replace(c=-0.08), SPEEDS), 3.0, "negative trail")
+    assert view.band.get_width() == 0.0
+    assert view.png()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_style_and_draw_bicycle_leave_global_state_alone():
+    before = dict(matplotlib.rcParams)
+    with style():
+        fig, ax = plt.subplots()
+        assert draw_bicycle(bikelib.benchmark(), ax=ax) is ax
+    plt.close(fig)
+    assert dict(matplotlib.rcParams) == before
