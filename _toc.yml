@@ -29,6 +29,9 @@ parts:
     chapters:
       - file: book/instructors
       - file: notebooks/notation
+  - caption: Appendix
+    chapters:
+      - file: notebooks/13_nonlinear_whipple
   - caption: Back matter
     chapters:
       - file: book/api
