@@ -30,7 +30,7 @@ equations are evaluated, by solving
 which is Kane's projection onto the three independent speeds (roll rate, rear
 wheel rate, steer rate) written as one linear solve, so that no large symbolic
 matrix is ever inverted. The derivation runs once per process
-(:func:`functools.cache`).
+(``functools.cache``).
 
 The linear model is extracted from the very right-hand side that is simulated,
 by complex-step differentiation (exact to rounding, no step-size trade-off):
@@ -56,6 +56,8 @@ __all__ = [
     "COORDINATE_NAMES",
     "SPEED_NAMES",
     "NonlinearWhipple",
+    "NumericWhipple",
+    "Simulation",
     "derive",
     "numeric_model",
     "upright_mass_matrix",
@@ -263,7 +265,7 @@ def upright_mass_matrix() -> sm.Matrix:
 
 
 @dataclasses.dataclass(frozen=True)
-class _Numeric:
+class NumericWhipple:
     """Lambdified pieces of :class:`NonlinearWhipple` (see :func:`numeric_model`)."""
 
     mass_matrix: Callable[..., Any]
@@ -279,7 +281,7 @@ class _Numeric:
 
 
 @functools.cache
-def numeric_model() -> _Numeric:
+def numeric_model() -> NumericWhipple:
     """The equations of :func:`derive` as NumPy functions (lambdified once per process).
 
     Every function takes ``(q, u, T, p)``: the 8 coordinates, 6 speeds, 2
@@ -304,7 +306,7 @@ def numeric_model() -> _Numeric:
         return sm.lambdify(args, flat, modules="numpy", cse=True)
 
     theta = model.q[4]
-    num = _Numeric(
+    num = NumericWhipple(
         mass_matrix=fun(model.mass_matrix), forcing=fun(model.forcing),
         constraint=fun(model.constraint), constraint_rate=fun(model.constraint_rate),
         holonomic=fun(model.holonomic), holonomic_dpitch=fun(model.holonomic.diff(theta)),
@@ -336,7 +338,7 @@ def _stack(values: Sequence[Any], shape: tuple[int, ...]) -> np.ndarray:
     return out
 
 
-def _dependent_speeds(num: _Numeric, q: Any, ui: Any, pv: Any, shape: tuple) -> np.ndarray:
+def _dependent_speeds(num: NumericWhipple, q: Any, ui: Any, pv: Any, shape: tuple) -> np.ndarray:
     """All six speeds, shape ``shape + (6,)``, from the three independent ones."""
     zeros6 = [0.0] * 6
     A = _stack(num.constraint(q, zeros6, [0.0, 0.0], pv), shape).reshape(shape + (3, 6))
@@ -659,7 +661,7 @@ def simulate(
     torques: Callable[[float, np.ndarray], Any] | None = None,
     fall_angle: float = np.pi / 3, rtol: float = 1e-10, atol: float = 1e-12,
 ) -> Simulation:
-    """Simulate the nonlinear bicycle with :func:`scipy.integrate.solve_ivp`.
+    """Simulate the nonlinear bicycle with ``scipy.integrate.solve_ivp``.
 
     Parameters
     ----------
