@@ -54,7 +54,7 @@ sphinx:
     # The build is offline (no intersphinx): types of other packages are not
     # cross-referenced; everything of bikelib must resolve.
     nitpick_ignore_regex:
-      - ["py:(class|func|meth|data|obj)", "(numpy|np|collections\\.abc|control|matplotlib|sympy|scipy|types|typing)\\..*"]
+      - ["py:(class|func|meth|data|obj|mod)", "(numpy|np|collections\\.abc|control|matplotlib|sympy|scipy|types|typing)\\..*"]
     autodoc_typehints: description
     napoleon_use_rtype: false
     # Offline site: MathJax is served from the site itself (`make mathjax`,

@@ -18,7 +18,8 @@ from .parameters import BenchmarkParameters
 
 __all__ = ["STYLE", "style", "bicycle_geometry", "draw_bicycle", "MODE_COLORS", "plot_manoeuvre",
            "plot_eigenvalues_vs_speed", "plot_stability_map", "plot_mode_shapes",
-           "draw_pose", "animate_motion", "animation_html", "draw_coordinates"]
+           "draw_pose", "animate_motion", "animation_html", "draw_coordinates",
+           "EigenvalueExplorerFigure"]
 
 #: rcParams of the book's figures (legible at the page width).
 STYLE: dict[str, Any] = {
