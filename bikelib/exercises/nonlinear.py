@@ -1,0 +1,28 @@
+"""Answers of the exercises of the appendix *The nonlinear model* (computed, never typed in).
+
+The nonlinear model is derived on first use (a few seconds), so it is imported
+only when an answer is checked, not when the exercises are loaded.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import benchmark
+from . import answer
+
+__all__ = ["pitch_when_steered"]
+
+
+@answer("ex-nonlinear-pitch", rtol=1e-3, unit="deg",
+        hint="solve the front wheel's contact condition with bikelib.nonlinear.pitch_angle "
+             "at zero roll and a steer angle of 30 degrees, converted to radians; answer in degrees")
+def pitch_when_steered() -> float:
+    """Pitch [deg] of the benchmark's rear frame, upright and steered by 30 degrees.
+
+    >>> bool(pitch_when_steered() < 0)  # the front drops
+    True
+    """
+    from ..nonlinear import pitch_angle
+
+    return float(np.degrees(pitch_angle(benchmark(), 0.0, np.radians(30.0))))
