@@ -29,6 +29,8 @@ __all__ = [
     "matrix_entries",
     "canonical_matrices",
     "state_matrices",
+    "first_order_form",
+    "sorted_eigenvalues",
     "state_space",
     "eigenvalues",
     "characteristic_polynomial",
@@ -266,16 +268,66 @@ def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarr
     """
     speeds = _speeds(v)
     M, C1, K0, K2 = canonical_matrices(p)
-    Minv = np.linalg.inv(M)
     vv = speeds[..., None, None]
-    batch = np.broadcast_shapes(speeds.shape, M.shape[:-2])  # speeds x bicycles
+    g = np.asarray(p.g, dtype=float)[..., None, None]  # a batch may vary g too
+    return first_order_form(M, vv * C1, g * K0 + vv**2 * K2)
+
+
+def first_order_form(M: Any, C: Any, K: Any) -> tuple[np.ndarray, np.ndarray]:
+    r"""First-order form of :math:`M\ddot q + C\dot q + K q = f` for 2x2 matrices.
+
+    .. math::
+
+        A = \begin{bmatrix} 0 & I \\ -M^{-1}K & -M^{-1}C \end{bmatrix},
+        \qquad B = \begin{bmatrix} 0 \\ M^{-1} \end{bmatrix},
+
+    for the state :math:`(q, \dot q)`. :func:`state_matrices` is this with
+    :math:`C = vC_1` and :math:`K = gK_0 + v^2K_2`; other matrices (such as
+    the thesis' misprinted ones, :mod:`bikelib.thesis`) go through the same
+    assembly.
+
+    Parameters
+    ----------
+    M, C, K
+        Mass [kg m^2], damping [kg m^2/s] and stiffness [N m/rad] matrices:
+        2x2, or stacks that broadcast to ``(..., 2, 2)``; ``M`` invertible.
+
+    Returns
+    -------
+    A, B : numpy.ndarray
+        Shapes ``(..., 4, 4)`` and ``(..., 4, 2)``.
+
+    Examples
+    --------
+    >>> A, B = first_order_form(np.eye(2), np.zeros((2, 2)), 4.0 * np.eye(2))
+    >>> np.linalg.eigvals(A).imag.round(12).tolist()  # two undamped 2 rad/s oscillators
+    [2.0, -2.0, 2.0, -2.0]
+    """
+    M, C, K = (np.asarray(x, dtype=float) for x in (M, C, K))
+    for name, x in (("M", M), ("C", C), ("K", K)):
+        if x.shape[-2:] != (2, 2):
+            raise ValueError(f"{name} has shape {x.shape}: the matrices must be (..., 2, 2)")
+    Minv = np.linalg.inv(M)
+    lower_q, lower_qd = -Minv @ K, -Minv @ C
+    batch = np.broadcast_shapes(lower_q.shape[:-2], lower_qd.shape[:-2])
     A = np.zeros(batch + (4, 4))
     A[..., 0, 2] = A[..., 1, 3] = 1.0
-    A[..., 2:, :2] = -Minv @ (p.g * K0 + vv**2 * K2)
-    A[..., 2:, 2:] = -vv * (Minv @ C1)
+    A[..., 2:, :2] = lower_q
+    A[..., 2:, 2:] = lower_qd
     B = np.zeros(batch + (4, 2))
     B[..., 2:, :] = Minv
     return A, B
+
+
+def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
+    """Eigenvalues of a stack of square matrices, each row sorted by real, then imaginary part.
+
+    >>> sorted_eigenvalues(np.diag([2.0, -1.0])).tolist()
+    [(-1+0j), (2+0j)]
+    """
+    ev = np.linalg.eigvals(A).astype(complex)
+    order = np.lexsort((ev.imag, ev.real), axis=-1)
+    return np.take_along_axis(ev, order, axis=-1)
 
 
 def state_space(p: BenchmarkParameters, v: float) -> Any:
@@ -331,9 +383,7 @@ def eigenvalues(p: BenchmarkParameters, speeds: Any) -> np.ndarray:
     array([-5.530944, -3.131643,  3.131643,  5.530944])
     """
     A, _ = state_matrices(p, speeds)
-    ev = np.linalg.eigvals(A)
-    order = np.lexsort((ev.imag, ev.real), axis=-1)
-    return np.take_along_axis(ev, order, axis=-1)
+    return sorted_eigenvalues(A)
 
 
 def _mixdet(X: np.ndarray, Y: np.ndarray) -> np.ndarray:

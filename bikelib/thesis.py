@@ -42,7 +42,10 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
-from .model import _as_array, _speeds, canonical_matrices, intermediate_quantities, matrix_entries
+from .model import (
+    _as_array, _speeds, canonical_matrices, first_order_form, intermediate_quantities,
+    matrix_entries, sorted_eigenvalues,
+)
 
 __all__ = [
     "THESIS_TABLE_1",
@@ -280,17 +283,8 @@ def quadratic_eigenvalues(
     >>> bool(np.allclose(s, eigenvalues(benchmark(), 5.0), atol=1e-10))
     True
     """
-    M, C, K = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (M, C, K)))
-    if M.shape[-2:] != (2, 2):
-        raise ValueError(f"M has shape {M.shape}: the matrices must be (..., 2, 2)")
-    Minv = np.linalg.inv(M)
-    first_order = np.zeros(M.shape[:-2] + (4, 4))
-    first_order[..., :2, 2:] = np.eye(2)
-    first_order[..., 2:, :2] = -Minv @ K
-    first_order[..., 2:, 2:] = -Minv @ C
-    ev = np.linalg.eigvals(first_order)
-    order = np.lexsort((ev.imag, ev.real), axis=-1)
-    return np.take_along_axis(ev, order, axis=-1)
+    A, _ = first_order_form(M, C, K)
+    return sorted_eigenvalues(A)
 
 
 def stable_speeds_from_matrices(

@@ -92,3 +92,14 @@ def test_bad_speeds_are_refused(v, message):
 def test_state_space_takes_one_speed():
     with pytest.raises(ValueError, match="state_space takes one speed"):
         bikelib.state_space(bikelib.benchmark(), [1.0, 2.0])
+
+
+def test_first_order_form_is_the_assembly_of_state_matrices():
+    p = bikelib.benchmark()
+    M, C1, K0, K2 = bikelib.canonical_matrices(p)
+    A, B = bikelib.model.first_order_form(M, 3.0 * C1, p.g * K0 + 9.0 * K2)
+    A3, B3 = bikelib.state_matrices(p, 3.0)
+    np.testing.assert_allclose(A, A3, rtol=1e-15, atol=1e-15)
+    np.testing.assert_array_equal(B, B3)
+    with pytest.raises(ValueError, match=r"K has shape \(3, 3\): the matrices must be \(\.\.\., 2, 2\)"):
+        bikelib.model.first_order_form(M, C1, np.eye(3))
