@@ -37,6 +37,11 @@ STYLE: dict[str, Any] = {
     "lines.linewidth": 1.8,
 }
 
+#: Columns of :class:`bikelib.stability.TrackedModes` drawn per panel: the
+#: imaginary panel shows the weave once (its non-negative member), then
+#: capsize and caster.
+_PANEL_COLUMNS = {"real": (0, 1, 2, 3), "imag": (0, 2, 3)}
+
 #: One colour per mode, used by every eigenvalue figure.
 MODE_COLORS = {"weave": "tab:red", "capsize": "tab:blue", "caster": "tab:green"}
 
@@ -271,14 +276,15 @@ def plot_eigenvalues_vs_speed(
     ax = _new_axes(ax)
     values = modes.eigenvalues.real if part == "real" else np.abs(modes.eigenvalues.imag)
     seen = set()
-    for i, label in enumerate(MODE_LABELS):
-        if part == "imag" and label == "weave" and i > 0 and MODE_LABELS[i - 1] == "weave":
-            continue
+    for i in _PANEL_COLUMNS[part]:
+        label = MODE_LABELS[i]
         ax.plot(modes.speeds, values[:, i], color=MODE_COLORS[label],
                 label=None if label in seen else label)
         seen.add(label)
-    if stable is not None and np.all(np.isfinite(stable)):
-        ax.axvspan(stable[0], stable[1], color="0.85", zorder=0, label="self-stable")
+    if stable is not None and np.isfinite(stable[0]):
+        # v_capsize may be inf (stable at every higher speed): shade to the end
+        ax.axvspan(stable[0], min(stable[1], modes.speeds[-1]), color="0.85", zorder=0,
+                   label="self-stable")
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xlabel("speed v [m/s]")
     ax.set_ylabel("Re(s) [1/s]" if part == "real" else "Im(s) [rad/s]")
@@ -534,7 +540,7 @@ def draw_coordinates(p: BenchmarkParameters, axes: Any = None, phi: float = 0.25
     if axes is None:
         _, axes = plt.subplots(1, 3, figsize=(11.0, 3.8), gridspec_kw={"width_ratios": [1.6, 0.9, 1.5]})
     side, rear, top = axes
-    q = intermediate_quantities(p)
+    geo = bicycle_geometry(p)
     arrow = {"arrowstyle": "-|>", "lw": 1.2, "color": "k"}
     # -- side view: the bicycle, the axes at P, the steer rotation about the axis
     draw_bicycle(p, ax=side, annotate=False)
@@ -545,7 +551,6 @@ def draw_coordinates(p: BenchmarkParameters, axes: Any = None, phi: float = 0.25
     side.text(0.04, -0.33, "$z$ (down)")
     side.plot(0.0, 0.0, "ko", ms=4)
     side.text(-0.12, 0.04, "P")
-    geo = bicycle_geometry(p)
     u = geo["steer_dir"]
     centre = geo["axis_ground"] + (np.dot(geo["front_hub"] - geo["axis_ground"], u) + 0.62) * u
     ellipse_t = np.linspace(0.15, 1.85 * np.pi, 40)
@@ -557,15 +562,14 @@ def draw_coordinates(p: BenchmarkParameters, axes: Any = None, phi: float = 0.25
     side.set_ylim(-0.45, None)
     side.set_title("side view")
     # -- rear view: roll about the x axis (x into the page, y to the right)
-    h = -float(q["zT"])
-    top_pt = 1.25 * h * np.array([np.sin(phi), np.cos(phi)])
+    h = geo["com_T"][1]  # height of the whole bicycle's centre of mass
+    com = h * np.array([np.sin(phi), np.cos(phi)])
     rear.plot([-0.7, 0.7], [0, 0], color="k", lw=1)
-    rear.plot([0, top_pt[0]], [0, top_pt[1]], color="tab:purple", lw=3)
+    rear.plot([0, 1.25 * com[0]], [0, 1.25 * com[1]], color="tab:purple", lw=3)
     rear.plot([0, 0], [0, 1.2 * h], ":", color="0.5", lw=1)
-    _com_marker(rear, h * np.array([np.sin(phi), np.cos(phi)]), "T", "tab:purple")
-    rear.annotate("", h * np.array([np.sin(phi), np.cos(phi)]) - [0, 0.35],
-                  h * np.array([np.sin(phi), np.cos(phi)]), arrowprops=arrow)
-    rear.text(h * np.sin(phi) + 0.04, h * np.cos(phi) - 0.3, "$m_T g$")
+    _com_marker(rear, com, "T", "tab:purple")
+    rear.annotate("", com - [0, 0.35], com, arrowprops=arrow)
+    rear.text(com[0] + 0.04, com[1] - 0.3, "$m_T g$")
     _angle_mark(rear, np.zeros(2), 0.45, 90, 90 - np.degrees(phi), r"$\phi$")
     rear.annotate("", (0.4, 0.0), (0.0, 0.0), arrowprops=arrow)
     rear.text(0.42, 0.03, "$y$")
@@ -584,12 +588,13 @@ def draw_coordinates(p: BenchmarkParameters, axes: Any = None, phi: float = 0.25
     top.plot([P[0], P[0]], [-0.1, P[1]], ":", color="0.5", lw=1)
     top.plot([P[0], Q[0]], [P[1], Q[1]], color="tab:purple", lw=3)
     top.plot(*np.c_[P - p.rR * heading, P + p.rR * heading], color="0.25", lw=5)
-    front = np.array([np.cos(psi + delta * np.cos(p.lam)), np.sin(psi + delta * np.cos(p.lam))])
+    front_heading = psi + delta * np.cos(p.lam)  # the front wheel's heading on the ground
+    front = np.array([np.cos(front_heading), np.sin(front_heading)])
     top.plot(*np.c_[Q - p.rF * front, Q + p.rF * front], color="0.25", lw=5)
     top.plot(*np.c_[Q, Q + 0.55 * heading], ":", color="0.5", lw=1)
     top.plot(*np.c_[P, P + 0.55 * np.array([1.0, 0.0])], ":", color="0.5", lw=1)
     _angle_mark(top, P, 0.45, 0, np.degrees(psi), r"$\psi$")
-    _angle_mark(top, Q, 0.45, np.degrees(psi), np.degrees(psi + delta * np.cos(p.lam)),
+    _angle_mark(top, Q, 0.45, np.degrees(psi), np.degrees(front_heading),
                 r"$\delta\cos\lambda$", color="tab:orange")
     for pt, name in ((P, "P"), (Q, "Q")):
         top.plot(*pt, "ko", ms=4)
@@ -650,7 +655,8 @@ class EigenvalueExplorerFigure:
             plot_eigenvalues_vs_speed(modes, "real", None, ax=self.ax_re)
             plot_eigenvalues_vs_speed(modes, "imag", None, ax=self.ax_im)
         # plot_eigenvalues_vs_speed draws the mode lines first, in mode order
-        self._lines = {"real": self.ax_re.lines[:4], "imag": self.ax_im.lines[:3]}
+        self._lines = {part: ax.lines[:len(_PANEL_COLUMNS[part])]
+                       for part, ax in (("real", self.ax_re), ("imag", self.ax_im))}
         self.band = self.ax_re.axvspan(0.0, 0.0, color="0.85", zorder=0, label="self-stable")
         self._band_im = self.ax_im.axvspan(0.0, 0.0, color="0.85", zorder=0)
         self._marks = [ax.axvline(v, color="k", ls="--", lw=1) for ax in (self.ax_re, self.ax_im)]
@@ -662,13 +668,10 @@ class EigenvalueExplorerFigure:
 
     def update(self, modes: Any, stable: Any, v: float, title: str = "") -> None:
         """Show new tracked modes, stable band ``(v_weave, v_capsize)`` or ``None``, speed, title."""
-        re = modes.eigenvalues.real
         im = np.abs(modes.eigenvalues.imag)
-        for line, column in zip(self._lines["real"], re.T):
-            line.set_data(modes.speeds, column)
-        # imaginary panel: one weave line (non-negative member), capsize, caster
-        for line, column in zip(self._lines["imag"], (im[:, 0], im[:, 2], im[:, 3])):
-            line.set_data(modes.speeds, column)
+        for part, values in (("real", modes.eigenvalues.real), ("imag", im)):
+            for line, i in zip(self._lines[part], _PANEL_COLUMNS[part]):
+                line.set_data(modes.speeds, values[:, i])
         self.ax_im.set_ylim(-0.5, max(1.0, 1.1 * float(im.max())))
         lo, hi = (0.0, 0.0) if stable is None else (stable[0], min(stable[1], modes.speeds[-1]))
         for band in (self.band, self._band_im):

@@ -5,7 +5,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import bikelib
-from bikelib.plotting import EigenvalueExplorerFigure, draw_bicycle, style
+from bikelib.plotting import EigenvalueExplorerFigure, draw_bicycle, plot_eigenvalues_vs_speed, style
 from bikelib.stability import explorer_state
 
 SPEEDS = np.linspace(0.0, 10.0, 101)
@@ -37,3 +37,14 @@ def test_style_and_draw_bicycle_leave_global_state_alone():
         assert draw_bicycle(bikelib.benchmark(), ax=ax) is ax
     plt.close(fig)
     assert dict(matplotlib.rcParams) == before
+
+
+def test_eigenvalue_plot_shades_a_band_that_never_ends():
+    """A bicycle stable at every higher speed has v_capsize = inf: still shaded."""
+    p = bikelib.benchmark()
+    modes, _ = explorer_state(p, SPEEDS)
+    fig, ax = plt.subplots()
+    plot_eigenvalues_vs_speed(modes, "real", bikelib.StableSpeedRange(4.0, np.inf), ax=ax)
+    (band,) = ax.patches
+    assert band.get_x() == 4.0 and band.get_x() + band.get_width() == SPEEDS[-1]
+    plt.close(fig)
