@@ -34,6 +34,7 @@ __all__ = [
     "state_space",
     "eigenvalues",
     "characteristic_polynomial",
+    "hurwitz_polynomials",
     "StableSpeedRange",
     "stable_speed_intervals",
     "stable_speed_range",
@@ -400,7 +401,8 @@ def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
     numpy.ndarray
         Array ``a`` of shape ``(5, 5)`` (``S + (5, 5)`` for a batch of
         bicycles of shape ``S``) with ``a[k, j]`` the coefficient of
-        :math:`s^k v^j` [kg^2 m^4 times the units of s^-k v^-j]. Each
+        :math:`s^k v^j` [kg^2 m^(4-j) s^(k+j-4): the determinant is in
+        (N m)^2 = kg^2 m^4 s^-4, s in 1/s and v in m/s]. Each
         coefficient of the quartic in s is a polynomial in v; only the powers
         with ``k + j`` even occur.
 
@@ -427,26 +429,54 @@ def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
     return a
 
 
-def _hurwitz_polynomials(p: BenchmarkParameters) -> list[np.ndarray]:
-    """Routh-Hurwitz conditions of the quartic as polynomials in u = v^2.
+def hurwitz_polynomials(p: Any) -> np.ndarray:
+    """Routh-Hurwitz conditions of the characteristic quartic as polynomials in u = v^2.
 
     The quartic a4 s^4 + a3 s^3 + a2 s^2 + a1 s + a0 has all roots in the open
     left half plane iff a0, a1, a2, a3, a4 > 0 and
-    H3 = a1 a2 a3 - a0 a3^2 - a4 a1^2 > 0. With a3 = v b3, a1 = v b1, and all
-    of b3, a2, b1, a0 polynomials in u = v^2, for v > 0 the conditions become
-    b3, a2, b1, a0, H3 / v^2 > 0 in u (ascending coefficients).
+    H3 = a1 a2 a3 - a0 a3^2 - a4 a1^2 > 0. With a3 = v b3 and a1 = v b1, all
+    of b3, a2, b1, a0 and H3 / v^2 are polynomials of degree at most 2 in
+    u = v^2, so for v > 0 the bicycle is stable iff all five are positive
+    (a4 = det M > 0 always).
+
+    Parameters
+    ----------
+    p
+        A bicycle, or a batch of bicycles of shape ``S`` (array attributes).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``S + (5, 3)``: the rows b3, a2, b1, a0, H3 / v^2, each as
+        ascending coefficients of 1, u, u^2.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> h = hurwitz_polynomials(benchmark())
+    >>> h.shape
+    (5, 3)
+
+    K2's first column vanishes, so a0 is linear in u and its root is the
+    capsize speed:
+
+    >>> a0 = h[3]
+    >>> float(a0[2]), round(float(np.sqrt(-a0[0] / a0[1])), 10)
+    (0.0, 6.0242620154)
     """
     a = characteristic_polynomial(p)
-    b3 = np.array([a[3, 1]])
-    a2 = np.array([a[2, 0], a[2, 2]])
-    b1 = np.array([a[1, 1], a[1, 3]])
-    a0 = np.array([a[0, 0], a[0, 2], a[0, 4]])
-    a4 = np.array([a[4, 0]])
-    h3 = P.polysub(
-        P.polymul(P.polymul(b1, a2), b3),
-        P.polyadd(P.polymul(a0, P.polymul(b3, b3)), P.polymul(a4, P.polymul(b1, b1))),
+    a4, b3 = a[..., 4, 0], a[..., 3, 1]
+    zero = 0 * a4
+    a2 = (a[..., 2, 0], a[..., 2, 2], zero)
+    b1 = (a[..., 1, 1], a[..., 1, 3], zero)
+    a0 = (a[..., 0, 0], a[..., 0, 2], a[..., 0, 4])
+    h3 = (  # H3 / v^2 = b1 a2 b3 - a0 b3^2 - a4 b1^2
+        b1[0] * a2[0] * b3 - a0[0] * b3**2 - a4 * b1[0] ** 2,
+        (b1[0] * a2[1] + b1[1] * a2[0]) * b3 - a0[1] * b3**2 - 2 * a4 * b1[0] * b1[1],
+        b1[1] * a2[1] * b3 - a0[2] * b3**2 - a4 * b1[1] ** 2,
     )
-    return [b3, a2, b1, a0, h3]
+    rows = ((b3, zero, zero), a2, b1, a0, h3)
+    return np.stack([np.stack(row, axis=-1) for row in rows], axis=-2)
 
 
 class StableSpeedRange(NamedTuple):
@@ -481,7 +511,7 @@ def stable_speed_intervals(p: BenchmarkParameters) -> list[StableSpeedRange]:
     >>> stable_speed_intervals(benchmark().replace(c=-0.08))
     []
     """
-    polys = _hurwitz_polynomials(p)
+    polys = list(hurwitz_polynomials(p))
     roots = []
     for poly in polys:
         trimmed = P.polytrim(poly)

@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .model import _speeds, characteristic_polynomial, state_matrices, stable_speed_range
+from .model import _speeds, characteristic_polynomial, hurwitz_polynomials, state_matrices, stable_speed_range
 from .parameters import PARAMETER_NAMES, BenchmarkParameters
 
 __all__ = [
@@ -454,26 +454,17 @@ def stable_range_batch(pb: Any) -> tuple[np.ndarray, np.ndarray]:
     >>> vw.round(4), vc.round(4)
     (array([3.7196, 4.2924, 5.5384]), array([5.0611, 6.0243, 8.0905]))
     """
-    a = characteristic_polynomial(pb)
-    a4, b3 = a[..., 4, 0], a[..., 3, 1]
-    a2 = (a[..., 2, 0], a[..., 2, 2], 0 * a4)
-    b1 = (a[..., 1, 1], a[..., 1, 3], 0 * a4)
-    a0 = (a[..., 0, 0], a[..., 0, 2], a[..., 0, 4])
-    # H3 / v^2 = b1 a2 b3 - a0 b3^2 - a4 b1^2, quadratic in u
-    h3 = (
-        b1[0] * a2[0] * b3 - a0[0] * b3**2 - a4 * b1[0] ** 2,
-        (b1[0] * a2[1] + b1[1] * a2[0]) * b3 - a0[1] * b3**2 - 2 * a4 * b1[0] * b1[1],
-        b1[1] * a2[1] * b3 - a0[2] * b3**2 - a4 * b1[1] ** 2,
-    )
-    polys = [a2, b1, a0, h3]
+    h = hurwitz_polynomials(pb)  # rows b3, a2, b1, a0, H3/v^2 in u = v^2
+    b3 = h[..., 0, 0]
+    polys = [tuple(np.moveaxis(h[..., k, :], -1, 0)) for k in range(1, 5)]
     roots = np.concatenate([_quadratic_roots(*c) for c in polys], axis=-1)  # (..., 8) in u
     v_roots = np.sqrt(np.where(roots > 0, roots, np.nan))
-    edges = np.sort(np.concatenate([np.zeros(a4.shape + (1,)), v_roots], axis=-1), axis=-1)
+    edges = np.sort(np.concatenate([np.zeros(b3.shape + (1,)), v_roots], axis=-1), axis=-1)
     edges = np.where(np.isnan(edges), np.inf, edges)  # nan sorts last: unused edges
-    upper = np.concatenate([edges[..., 1:], np.full(a4.shape + (1,), np.inf)], axis=-1)
+    upper = np.concatenate([edges[..., 1:], np.full(b3.shape + (1,), np.inf)], axis=-1)
     probe = np.where(np.isinf(upper), 2 * edges + 1.0, 0.5 * (edges + upper))
     u = np.where(np.isfinite(probe), probe, 0.0) ** 2
-    stable = np.isfinite(edges) & (upper > edges) & (b3[..., None] > 0) & (a4[..., None] > 0)
+    stable = np.isfinite(edges) & (upper > edges) & (b3[..., None] > 0)  # a4 = det M > 0
     for c0, c1, c2 in polys:
         stable &= (c0[..., None] + c1[..., None] * u + c2[..., None] * u**2) > 0
     first = np.argmax(stable, axis=-1)
@@ -483,7 +474,7 @@ def stable_range_batch(pb: Any) -> tuple[np.ndarray, np.ndarray]:
     index = np.arange(edges.shape[-1])
     ends = ~stable & (index > first[..., None])
     last = np.where(np.any(ends, axis=-1), np.argmax(ends, axis=-1), edges.shape[-1])
-    end_edges = np.concatenate([edges, np.full(a4.shape + (1,), np.inf)], axis=-1)
+    end_edges = np.concatenate([edges, np.full(b3.shape + (1,), np.inf)], axis=-1)
     v_capsize = np.take_along_axis(end_edges, last[..., None], axis=-1)[..., 0]
     return np.where(has, v_weave, np.nan), np.where(has, v_capsize, np.nan)
 
