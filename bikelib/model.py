@@ -29,6 +29,7 @@ __all__ = [
     "matrix_entries",
     "canonical_matrices",
     "state_matrices",
+    "speed_matrices",
     "first_order_form",
     "sorted_eigenvalues",
     "state_space",
@@ -267,11 +268,44 @@ def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarr
     >>> A.shape, B.shape
     ((2, 4, 4), (2, 4, 2))
     """
+    return first_order_form(*speed_matrices(p, v))
+
+
+def speed_matrices(p: Any, v: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""``(M, C, K)`` with :math:`C = vC_1` and :math:`K = gK_0 + v^2K_2` at speed ``v``.
+
+    The second-order form :math:`M\ddot q + C\dot q + Kq = f` at a given
+    speed, batched like :func:`state_matrices`; its dynamic stiffness
+    :math:`Ms^2 + Cs + K` is what mode shapes and transmission zeros use.
+
+    Parameters
+    ----------
+    p
+        A bicycle, or a batch of bicycles (array attributes of shape ``S``).
+    v
+        Forward speed [m/s], a scalar or a 1-D array of ``n`` speeds.
+
+    Returns
+    -------
+    M, C, K : numpy.ndarray
+        [kg m^2], [kg m^2/s], [N m/rad]; leading shape
+        ``numpy.broadcast_shapes((n,), S)`` (``M`` keeps the shape of the
+        bicycles).
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> M, C, K = speed_matrices(benchmark(), [0.0, 5.0])
+    >>> C.shape, float(C[0, 0, 1])  # no velocity terms at rest
+    ((2, 2, 2), 0.0)
+    >>> bool(np.allclose(C[1], 5.0 * canonical_matrices(benchmark())[1]))
+    True
+    """
     speeds = _speeds(v)
     M, C1, K0, K2 = canonical_matrices(p)
     vv = speeds[..., None, None]
     g = np.asarray(p.g, dtype=float)[..., None, None]  # a batch may vary g too
-    return first_order_form(M, vv * C1, g * K0 + vv**2 * K2)
+    return M, vv * C1, g * K0 + vv**2 * K2
 
 
 def first_order_form(M: Any, C: Any, K: Any) -> tuple[np.ndarray, np.ndarray]:
