@@ -43,7 +43,7 @@ def test_thirty_digits_agree_with_the_published_fourteen(name, published):
                 # 14 significant digits published: agreement to a few units in the 14th
                 assert abs(float(value) - pub) <= 5e-14 * abs(pub), (name, i, j, value, pub)
                 # and the value really carries 30 significant digits
-                assert sm.Float(value, 30)._prec >= 99
+                assert isinstance(value, sm.Float) and value._prec >= 99
 
 
 def test_exact_values_of_the_rational_entries():
