@@ -23,7 +23,15 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .model import _speeds, characteristic_polynomial, hurwitz_polynomials, state_matrices, stable_speed_range
+from .model import (
+    _speeds,
+    characteristic_polynomial,
+    eigenvalues,
+    hurwitz_polynomials,
+    speed_matrices,
+    stable_speed_range,
+    state_matrices,
+)
 from .parameters import PARAMETER_NAMES, BenchmarkParameters
 
 __all__ = [
@@ -284,13 +292,13 @@ def characteristic_speeds(p: BenchmarkParameters) -> CharacteristicSpeeds:
     roots = np.polynomial.polynomial.polyroots(np.trim_zeros(disc, "b"))
     candidates = np.sort(roots.real[(np.abs(roots.imag) < 1e-6 * (1 + np.abs(roots))) & (roots.real > 0)])
     v_d = s_d = np.nan
-    for v0 in candidates:
-        ev = np.linalg.eigvals(state_matrices(p, v0)[0])
+    candidate_eigenvalues = eigenvalues(p, candidates)  # (n_candidates, 4), one batched call
+    for v0, ev in zip(candidates, candidate_eigenvalues):
         real = np.sort(ev.real)
         gaps = np.diff(real)
         i = int(np.argmin(gaps))
         s_new, v_new = _double_root(a, 0.5 * (real[i] + real[i + 1]), float(v0))
-        before, after = (np.linalg.eigvals(state_matrices(p, v_new * f)[0]) for f in (1 - 1e-6, 1 + 1e-6))
+        before, after = eigenvalues(p, [v_new * (1 - 1e-6), v_new * (1 + 1e-6)])
         n_complex = [int(np.sum(np.abs(e.imag) > 1e-9)) for e in (before, after)]
         if n_complex[1] > n_complex[0]:
             v_d, s_d = v_new, s_new
@@ -357,13 +365,11 @@ def mode_shapes(p: BenchmarkParameters, speeds: Any) -> ModeShapes:
     >>> ms.amplitude_ratio[100, [0, 2]].round(3), round(float(ms.phase_deg[100, 0]), 1)
     (array([1.298, 0.428]), -10.0)
     """
-    from .model import canonical_matrices
-
     tm = track_modes(p, speeds)
     s = tm.eigenvalues  # (n, 4)
-    v = tm.speeds[:, None, None, None]
-    M, C1, K0, K2 = canonical_matrices(p)
-    R = M * s[..., None, None] ** 2 + v * C1 * s[..., None, None] + p.g * K0 + v**2 * K2
+    M, C, K = speed_matrices(p, tm.speeds)  # C, K: (n, 2, 2)
+    ss = s[..., None, None]
+    R = M * ss**2 + C[:, None] * ss + K[:, None]
     # R: (n, 4, 2, 2); pick per mode the row with the larger |R[row, 1]|
     use_row1 = np.abs(R[..., 1, 1]) > np.abs(R[..., 0, 1])
     num = np.where(use_row1, R[..., 1, 0], R[..., 0, 0])
