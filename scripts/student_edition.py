@@ -128,11 +128,17 @@ def strip_markdown(text: str, inside: bool = False) -> tuple[str, list[str]]:
     >>> new, removed
     ('Q\\nEnd', ['```{solution} ex-a\\nthe answer\\n```'])
     """
+    new, removed, _ = _strip_markdown(text, inside)
+    return new, removed
+
+
+def _strip_markdown(text: str, inside: bool) -> tuple[str, list[str], bool]:
+    """:func:`strip_markdown`, and whether a solution is still open at the end of ``text``."""
     lines = text.split("\n")
-    ranges, _ = solution_ranges(text, inside)
+    ranges, still_open = solution_ranges(text, inside)
     removed = ["\n".join(lines[a:b + 1]) for a, b in ranges]
     drop = {i for a, b in ranges for i in range(a, b + 1)}
-    return "\n".join(line for i, line in enumerate(lines) if i not in drop), removed
+    return "\n".join(line for i, line in enumerate(lines) if i not in drop), removed, still_open
 
 
 def exercise_labels(text: str) -> list[str]:
@@ -182,11 +188,10 @@ def cell_verdicts(nb: nbformat.NotebookNode) -> Iterator[CellVerdict]:
     """
     inside = False
     for i, cell in enumerate(nb.cells):
-        tagged = SOLUTION_TAG in cell.get("metadata", {}).get("tags", [])
+        tagged = SOLUTION_TAG in _tags(cell)
         source = cell["source"]
         if cell["cell_type"] == "markdown":
-            kept, removed = strip_markdown(source, inside)
-            after = solution_ranges(source, inside)[1]
+            kept, removed, after = _strip_markdown(source, inside)
         else:
             kept, removed, after = (None, [source], inside) if inside else (source, [], inside)
         if tagged:
