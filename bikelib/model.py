@@ -35,9 +35,11 @@ __all__ = [
     "state_space",
     "eigenvalues",
     "characteristic_polynomial",
+    "polynomial_of_matrices",
     "hurwitz_polynomials",
     "StableSpeedRange",
     "stable_speed_intervals",
+    "stable_intervals_of_matrices",
     "stable_speed_range",
     "STATE_NAMES",
     "INPUT_NAMES",
@@ -447,8 +449,36 @@ def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
     >>> bool(a[4, 0] > 0), float(a[4, 1])
     (True, 0.0)
     """
-    M, C1, K0, K2 = canonical_matrices(p)
-    g = p.g
+    return polynomial_of_matrices(*canonical_matrices(p), p.g)
+
+
+def polynomial_of_matrices(M: Any, C1: Any, K0: Any, K2: Any, g: Any) -> np.ndarray:
+    r"""Coefficients of :math:`\det(M s^2 + v C_1 s + g K_0 + v^2 K_2)` for given matrices.
+
+    :func:`characteristic_polynomial` is this for the benchmark's matrices of
+    a bicycle; other matrices of the same form (such as the thesis'
+    misprinted ones, :mod:`bikelib.thesis`) use it too.
+
+    Parameters
+    ----------
+    M, C1, K0, K2
+        2x2 matrices, or stacks of shape ``S + (2, 2)``.
+    g
+        Gravity [m/s^2], a scalar or an array of shape ``S``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``S + (5, 5)``, as :func:`characteristic_polynomial`.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> a = polynomial_of_matrices(*canonical_matrices(benchmark()), 9.81)
+    >>> bool(np.array_equal(a, characteristic_polynomial(benchmark())))
+    True
+    """
+    M, C1, K0, K2 = (np.asarray(x, dtype=float) for x in (M, C1, K0, K2))
     det = np.linalg.det
     a = np.zeros(M.shape[:-2] + (5, 5))
     a[..., 4, 0] = det(M)
@@ -498,7 +528,11 @@ def hurwitz_polynomials(p: Any) -> np.ndarray:
     >>> float(a0[2]), round(float(np.sqrt(-a0[0] / a0[1])), 10)
     (0.0, 6.0242620154)
     """
-    a = characteristic_polynomial(p)
+    return _hurwitz_rows(characteristic_polynomial(p))
+
+
+def _hurwitz_rows(a: np.ndarray) -> np.ndarray:
+    """The rows of :func:`hurwitz_polynomials` from the coefficients ``a[..., k, j]``."""
     a4, b3 = a[..., 4, 0], a[..., 3, 1]
     zero = 0 * a4
     a2 = (a[..., 2, 0], a[..., 2, 2], zero)
@@ -545,16 +579,42 @@ def stable_speed_intervals(p: BenchmarkParameters) -> list[StableSpeedRange]:
     >>> stable_speed_intervals(benchmark().replace(c=-0.08))
     []
     """
-    polys = list(hurwitz_polynomials(p))
+    return _stable_intervals(hurwitz_polynomials(p))
+
+
+def stable_intervals_of_matrices(
+    M: Any, C1: Any, K0: Any, K2: Any, g: float
+) -> list[StableSpeedRange]:
+    """:func:`stable_speed_intervals` for given matrices ``M, C1, K0, K2`` of one bicycle.
+
+    Exact in the same way (Routh-Hurwitz polynomials in v^2), for matrices
+    that do not come from :func:`canonical_matrices`, such as the thesis'
+    misprinted ones.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> M, C1, K0, K2 = canonical_matrices(benchmark())
+    >>> stable_intervals_of_matrices(M, C1, K0, K2, 9.81) == stable_speed_intervals(benchmark())
+    True
+    >>> stable_intervals_of_matrices(M, -C1, K0, K2, 9.81)  # damping reversed: never stable
+    []
+    """
+    return _stable_intervals(_hurwitz_rows(polynomial_of_matrices(M, C1, K0, K2, g)))
+
+
+def _stable_intervals(hurwitz: np.ndarray) -> list[StableSpeedRange]:
+    """Stable speed intervals of one bicycle from its Routh-Hurwitz rows (5, 3)."""
+    polys = list(hurwitz)
     roots = []
     for poly in polys:
         trimmed = P.polytrim(poly)
         if len(trimmed) < 2:
             continue
+        deriv = P.polyder(trimmed)
         for r in P.polyroots(trimmed):
             if abs(r.imag) <= 1e-9 * max(1.0, abs(r.real)) and r.real > 0:
                 u = r.real
-                deriv = P.polyder(trimmed)
                 for _ in range(3):  # polish the root in u
                     slope = P.polyval(u, deriv)
                     if slope == 0:

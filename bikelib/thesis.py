@@ -40,11 +40,10 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .model import (
-    _as_array, _speeds, canonical_matrices, first_order_form, intermediate_quantities,
-    matrix_entries, sorted_eigenvalues,
+    StableSpeedRange, _as_array, _speeds, canonical_matrices, first_order_form,
+    intermediate_quantities, matrix_entries, sorted_eigenvalues, stable_intervals_of_matrices,
 )
 
 __all__ = [
@@ -288,15 +287,13 @@ def quadratic_eigenvalues(
 
 
 def stable_speeds_from_matrices(
-    matrices: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-    g: float, v_max: float = 20.0, n: int = 2001,
-) -> list[tuple[float, float]]:
-    """Speed intervals in which ``M, C1, K0, K2`` give all eigenvalues in Re < 0.
+    matrices: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], g: float,
+) -> list[StableSpeedRange]:
+    """Speed intervals in which ``M, C1, K0, K2`` give all eigenvalues in Re < 0, exactly.
 
-    For matrices that are not the benchmark's (for those the exact
-    :func:`bikelib.model.stable_speed_intervals` applies): the largest real
-    part is scanned on ``n`` speeds in ``[0, v_max]`` and every sign change
-    refined by Brent's method to 1e-12 m/s.
+    The matrices of the thesis' misprints have the benchmark's form
+    :math:`M s^2 + vC_1 s + gK_0 + v^2K_2`, so the exact Routh-Hurwitz
+    boundaries of :func:`bikelib.model.stable_intervals_of_matrices` apply.
 
     Parameters
     ----------
@@ -304,14 +301,12 @@ def stable_speeds_from_matrices(
         ``(M, C1, K0, K2)`` for one bicycle.
     g
         Gravity [m/s^2].
-    v_max, n
-        Speed range scanned [m/s] and number of speeds.
 
     Returns
     -------
-    list of (float, float)
-        Stable intervals [m/s]; an upper bound equal to ``v_max`` means
-        "still stable at ``v_max``".
+    list of StableSpeedRange
+        Stable intervals [m/s]; an upper bound ``inf`` means stable at every
+        higher speed; empty if never stable.
 
     Examples
     --------
@@ -320,25 +315,4 @@ def stable_speeds_from_matrices(
     ...  for r in stable_speeds_from_matrices(canonical_matrices(benchmark()), 9.81)]
     [(4.292383, 6.024262)]
     """
-    if not (np.isfinite(v_max) and v_max > 0):
-        raise ValueError(f"v_max = {v_max!r}: must be positive and finite")
-    if n < 3:
-        raise ValueError(f"n = {n!r}: need at least 3 speeds")
-    M, C1, K0, K2 = (np.asarray(x, dtype=float) for x in matrices)
-    speeds = np.linspace(0.0, v_max, n)
-
-    def growth(v: np.ndarray) -> np.ndarray:
-        v = np.asarray(v, dtype=float)[..., None, None]
-        return quadratic_eigenvalues(M, v * C1, g * K0 + v**2 * K2).real.max(axis=-1)
-
-    stable = growth(speeds) < 0
-    edges = []
-    for k in np.flatnonzero(stable[1:] != stable[:-1]):
-        edges.append(brentq(lambda v: float(growth(v)), speeds[k], speeds[k + 1], xtol=1e-12))
-    bounds = [0.0, *edges, v_max]
-    starts_stable = bool(stable[0])
-    intervals = []
-    for i, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:])):
-        if (i % 2 == 0) == starts_stable:
-            intervals.append((float(lo), float(hi)))
-    return intervals
+    return stable_intervals_of_matrices(*matrices, g)

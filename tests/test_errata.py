@@ -62,7 +62,7 @@ def test_unknown_misprint_is_refused():
 def test_stable_speeds_from_matrices_reproduce_the_exact_range():
     p = bikelib.benchmark()
     (lo, hi), = thesis.stable_speeds_from_matrices(bikelib.canonical_matrices(p), p.g)
-    assert abs(lo - V_WEAVE_PUB) < 1e-9 and abs(hi - V_CAPSIZE_PUB) < 1e-9
+    assert abs(lo - V_WEAVE_PUB) < 1e-12 and abs(hi - V_CAPSIZE_PUB) < 1e-12
 
 
 def test_the_zA_misprint_destroys_self_stability():
