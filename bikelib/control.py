@@ -24,7 +24,14 @@ import numpy as np
 from numpy.polynomial import chebyshev as Ch
 from scipy.optimize import brentq
 
-from .model import INPUT_NAMES, STATE_NAMES, _speeds, canonical_matrices, state_matrices
+from .model import (
+    INPUT_NAMES,
+    STATE_NAMES,
+    canonical_matrices,
+    sorted_eigenvalues,
+    speed_matrices,
+    state_matrices,
+)
 from .parameters import BenchmarkParameters
 
 __all__ = [
@@ -377,13 +384,11 @@ def steer_torque_zeros(p: BenchmarkParameters, v: Any) -> dict[str, np.ndarray]:
     >>> z["delta"].real.round(4).tolist()
     [-3.1347, 3.1347]
     """
-    speeds = _speeds(v)
-    M, C1, K0, K2 = canonical_matrices(p)
+    M, C, K = speed_matrices(p, v)
     out = {}
     for name, (i, j) in (("phi", (0, 1)), ("delta", (0, 0))):
-        a2 = M[i, j] + 0 * speeds
-        a1 = speeds * C1[i, j]
-        a0 = p.g * K0[i, j] + speeds**2 * K2[i, j]
+        a1, a0 = C[..., i, j], K[..., i, j]
+        a2 = np.broadcast_to(M[..., i, j], a1.shape)
         root = np.sqrt((a1**2 - 4 * a2 * a0).astype(complex))
         z = np.stack([(-a1 - root) / (2 * a2), (-a1 + root) / (2 * a2)], axis=-1)
         out[name] = np.take_along_axis(z, np.argsort(z.real, axis=-1), axis=-1)
@@ -486,10 +491,10 @@ def lqr_gains(A: np.ndarray, B: np.ndarray, Q: Any, R: Any) -> np.ndarray:
     ], axis=-2)
     lam, V = np.linalg.eig(H)
     margin = np.min(np.abs(lam.real), axis=-1)
-    if np.any(margin < 1e-9 * (1 + np.max(np.abs(lam), axis=-1))):
-        bad = np.argwhere(np.atleast_1d(margin < 1e-9 * (1 + np.max(np.abs(lam), axis=-1))))
+    on_axis = np.atleast_1d(margin < 1e-9 * (1 + np.max(np.abs(lam), axis=-1)))
+    if np.any(on_axis):
         raise ValueError(
-            f"system(s) {bad.ravel().tolist()}: Hamiltonian eigenvalues on the imaginary axis; "
+            f"system(s) {np.flatnonzero(on_axis).tolist()}: Hamiltonian eigenvalues on the imaginary axis; "
             "(A, B) must be stabilisable and (Q, A) detectable")
     order = np.argsort(lam.real, axis=-1)[..., :n]
     Vs = np.take_along_axis(V, order[..., None, :], axis=-1)
@@ -540,8 +545,7 @@ def closed_loop_eigenvalues(
     [-14.0784, -0.7753, -0.7753, -0.3229]
     """
     A, B = state_matrices(p, speeds)
-    ev = np.linalg.eigvals(A - input_matrix(B, inputs) @ np.asarray(K, dtype=float))
-    return np.take_along_axis(ev, np.argsort(ev.real, axis=-1), axis=-1)
+    return sorted_eigenvalues(A - input_matrix(B, inputs) @ np.asarray(K, dtype=float))
 
 
 def observer_closed_loop(
@@ -567,9 +571,10 @@ def observer_closed_loop(
     >>> np.sort(np.linalg.eigvals(observer_closed_loop(A, B, C, K, L)).real).round(6).tolist()
     [-2.5, -2.5, -2.0, -1.0]
     """
-    top = np.concatenate([A, -B @ K], axis=-1)
-    bottom = np.concatenate([L @ C, A - B @ K - L @ C], axis=-1)
-    return np.concatenate([top, bottom], axis=-2)
+    BK, LC = B @ K, L @ C
+    top = np.concatenate(np.broadcast_arrays(A, -BK), axis=-1)
+    bottom = np.concatenate(np.broadcast_arrays(LC, A - BK - LC), axis=-1)
+    return np.concatenate(np.broadcast_arrays(top, bottom), axis=-2)
 
 
 def input_gain_margins(
@@ -602,9 +607,10 @@ def input_gain_margins(
         Acl = Ae - kk * (Be @ Ke)
     else:
         Ce, Le = np.asarray(C, dtype=float), np.asarray(L, dtype=float)[..., None, :, :]
-        top = np.concatenate(np.broadcast_arrays(Ae, -kk * (Be @ Ke)), axis=-1)
-        bottom = np.concatenate(np.broadcast_arrays(Le @ Ce, Ae - Be @ Ke - Le @ Ce), axis=-1)
-        Acl = np.concatenate(np.broadcast_arrays(top, bottom), axis=-2)
+        nominal = observer_closed_loop(Ae, Be, Ce, Ke, Le)  # (..., 1, 2n, 2n)
+        Acl = np.repeat(nominal, k.size, axis=-3)
+        n = Ae.shape[-1]
+        Acl[..., :n, n:] *= kk  # the gain acts on the plant input only
     stable = np.max(np.linalg.eigvals(Acl).real, axis=-1) < 0
     one = np.argmin(np.abs(np.log(k)))
     if not np.all(stable[..., one]):
