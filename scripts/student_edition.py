@@ -261,7 +261,7 @@ def book_files(src: Path = ROOT) -> Iterator[Path]:
     """Every file of the book's sources below ``src`` (relative paths), sorted."""
     for path in sorted(src.rglob("*")):
         rel = path.relative_to(src)
-        if rel.parts[0] in NOT_BOOK or any(p in NOT_BOOK for p in rel.parts):
+        if any(p in NOT_BOOK for p in rel.parts):
             continue
         if path.is_file():
             yield rel
@@ -401,7 +401,7 @@ def fragments(source: str) -> Iterator[str]:
     for line in source.split("\n"):
         if _OPEN.match(line) or _OPTION.match(line):
             continue
-        for piece in _LINK_TARGET.split(_ROLE.sub("\n", line).replace("\n", "<x>")):
+        for piece in _LINK_TARGET.split(_ROLE.sub("<x>", line)):
             words = normalise(piece)
             if words:
                 yield words
@@ -436,18 +436,34 @@ def _strings(obj: object) -> Iterator[str]:
 
 def site_text(path: Path) -> str:
     """The normalised text of one file of a built site (HTML, notebook, source, index)."""
-    raw = path.read_text(encoding="utf-8", errors="replace")
-    if path.suffix == ".ipynb":
+    return _normalised_site_text(path.suffix, path.read_text(encoding="utf-8", errors="replace"))
+
+
+def _normalised_site_text(suffix: str, raw: str) -> str:
+    if suffix == ".ipynb":
         try:
             raw = "\n".join(_strings(json.loads(raw)))
         except json.JSONDecodeError:
             pass
-    elif path.suffix == ".html":
+    elif suffix == ".html":
         raw = html.unescape(re.sub(r"<[^>]+>", " ", raw))
     return normalise(raw)
 
 
 TEXT_SUFFIXES = frozenset({".html", ".txt", ".md", ".ipynb", ".js", ".json", ".py"})
+
+
+def _published(rel: Path) -> bool:
+    """False for theme assets (``_static``) and the build's private state (``.doctrees``, ...)."""
+    return not any(part == "_static" or part.startswith(".") for part in rel.parts)
+
+
+def _site_files(site: Path) -> dict[str, str]:
+    """The raw text of the published text files and of every HTML file below ``site``, by path."""
+    return {str(p.relative_to(site)): p.read_text(encoding="utf-8", errors="replace")
+            for p in sorted(Path(site).rglob("*"))
+            if p.is_file() and p.suffix in TEXT_SUFFIXES
+            and (_published(p.relative_to(site)) or p.suffix == ".html")}
 
 
 def find_leaks(site: Path, fragments_: Iterable[str]) -> dict[str, list[str]]:
@@ -456,12 +472,13 @@ def find_leaks(site: Path, fragments_: Iterable[str]) -> dict[str, list[str]]:
     Searched are the published files: theme assets (``_static``) and the
     build's private state (``.doctrees``, ``.jupyter_cache``) are not.
     """
-    def published(path: Path) -> bool:
-        rel = path.relative_to(site).parts
-        return not any(part == "_static" or part.startswith(".") for part in rel)
+    return _find_leaks(_site_files(site), fragments_)
 
-    texts = {str(p.relative_to(site)): site_text(p) for p in sorted(Path(site).rglob("*"))
-             if p.is_file() and p.suffix in TEXT_SUFFIXES and published(p)}
+
+def _find_leaks(files: dict[str, str], fragments_: Iterable[str]) -> dict[str, list[str]]:
+    """:func:`find_leaks` in the files read by :func:`_site_files`."""
+    texts = {name: _normalised_site_text(Path(name).suffix, raw) for name, raw in files.items()
+             if _published(Path(name))}
     leaks = {}
     for frag in sorted(fragments_):
         where = [name for name, text in texts.items() if frag in text]
@@ -500,11 +517,11 @@ def build(copy_dir: Path = DEFAULT_COPY, out: Path = DEFAULT_OUT) -> int:
 def verify(src: Path = ROOT, out: Path = DEFAULT_OUT) -> dict[str, list[str]]:
     """Search the built student site for every distinctive fragment of every solution."""
     solutions, rest = solutions_and_rest(src)
-    site = Path(out) / "_build"
-    leaks = find_leaks(site, distinctive_fragments(solutions, rest))
-    for path in site.rglob("*.html"):
-        if 'class="solution' in path.read_text(encoding="utf-8", errors="replace"):
-            leaks.setdefault("<a rendered solution admonition>", []).append(str(path.relative_to(site)))
+    files = _site_files(Path(out) / "_build")
+    leaks = _find_leaks(files, distinctive_fragments(solutions, rest))
+    for name, raw in files.items():
+        if name.endswith(".html") and 'class="solution' in raw:
+            leaks.setdefault("<a rendered solution admonition>", []).append(name)
     return leaks
 
 
