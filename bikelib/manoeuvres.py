@@ -23,7 +23,7 @@ import numpy as np
 from scipy.signal import lsim
 
 from .control import bryson_weights, lqr_gains
-from .model import STATE_NAMES, _speeds, state_matrices
+from .model import STATE_NAMES, _speeds, intermediate_quantities, state_matrices
 from .parameters import BenchmarkParameters
 
 __all__ = [
@@ -80,9 +80,8 @@ def path_matrices(
     k = 6 if lateral else 5
     A = np.zeros(speeds.shape + (k, k))
     A[..., :4, :4] = A4
-    ratio = np.cos(p.lam) / p.w
-    A[..., 4, 1] = speeds * ratio
-    A[..., 4, 3] = p.c * ratio
+    A[..., 4, 1] = speeds * np.cos(p.lam) / p.w
+    A[..., 4, 3] = intermediate_quantities(p)["mu"]  # (c/w) cos(lam)
     if lateral:
         A[..., 5, 4] = speeds
     B = np.zeros(speeds.shape + (k, 2))
@@ -192,12 +191,17 @@ def path_lqr(
 
 def _run(
     p: BenchmarkParameters, v: float, K: Any, t: np.ndarray, lateral: bool,
-    x0: Any = None, reference: Any = None,
+    impulse: float = 0.0, reference: Any = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Simulate the path model at speed ``v`` with gains ``K`` (book's LQR if ``None``)."""
+    """Simulate the path model at speed ``v`` with gains ``K`` (book's LQR if ``None``).
+
+    The motion starts from rest on the path, or just after a roll-torque
+    ``impulse`` [N m s]: ``x0 = impulse * B[:, 0]`` (see :func:`push_recovery`).
+    """
     if np.ndim(v) != 0:
         raise ValueError(f"v = {v!r}: a manoeuvre is simulated at one speed (a scalar)")
     A, B = path_matrices(p, v)
+    x0 = impulse * B[:, 0]
     if K is None:
         K = path_lqr(p, v, lateral)
     K = np.asarray(K, dtype=float).reshape(1, -1)
@@ -262,8 +266,6 @@ def turn(
     t = np.arange(0.0, t_end + dt / 2, dt)
     r = np.zeros((t.size, 6))
     r[:, 4] = heading * smooth_step(t, 1.0, duration)
-    if K is None:
-        K = path_lqr(p, v, lateral=False)
     x, u = _run(p, v, K, t, False, reference=r)
     return t, x, u, r[:, 4]
 
@@ -293,6 +295,5 @@ def push_recovery(
     True
     """
     t = np.arange(0.0, t_end + dt / 2, dt)
-    _, B = path_matrices(p, v)
-    x, u = _run(p, v, K, t, True, x0=impulse * B[:, 0])
+    x, u = _run(p, v, K, t, True, impulse=impulse)
     return t, x, u
