@@ -12,10 +12,13 @@ import dataclasses
 import difflib
 import math
 import numbers
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any
 
-__all__ = ["BenchmarkParameters", "benchmark", "PARAMETER_NAMES", "BODY_NAMES"]
+__all__ = ["BenchmarkParameters", "benchmark", "PARAMETER_NAMES", "BODY_NAMES", "POSITIVE_NAMES"]
+
+#: Parameters that must be positive: the wheelbase, gravity, radii and masses.
+POSITIVE_NAMES = ("w", "g", "rR", "rF", "mR", "mB", "mH", "mF")
 
 BODY_NAMES = {
     "R": "rear wheel",
@@ -133,7 +136,7 @@ class BenchmarkParameters:
             raise ValueError(
                 f"triangle_tolerance = {tol!r}: must lie in [0, 1)"
             )
-        for name in ("w", "g", "rR", "rF", "mR", "mB", "mH", "mF"):
+        for name in POSITIVE_NAMES:
             value = getattr(self, name)
             if value <= 0.0:
                 raise ValueError(
@@ -263,17 +266,9 @@ class BenchmarkParameters:
         ...
         ValueError: unknown parameter(s) 'mb' (did you mean 'mB'?); missing parameter(s) 'mB'
         """
-        unknown = [k for k in values if k not in _FIELDS]
+        unknown = _unknown_names(values)
         missing = [k for k in PARAMETER_NAMES if k not in values]
-        problems = []
-        if unknown:
-            described = []
-            for key in unknown:
-                lower = {n.lower(): n for n in PARAMETER_NAMES}
-                close = difflib.get_close_matches(str(key).lower(), lower, n=1)
-                hint = f" (did you mean {lower[close[0]]!r}?)" if close else ""
-                described.append(f"{key!r}{hint}")
-            problems.append("unknown parameter(s) " + ", ".join(described))
+        problems = [unknown] if unknown else []
         if missing:
             problems.append("missing parameter(s) " + ", ".join(map(repr, missing)))
         if problems:
@@ -297,12 +292,9 @@ class BenchmarkParameters:
         >>> benchmark().replace(c=0.1).c
         0.1
         """
-        bad = [k for k in changes if k not in _FIELDS]
-        if bad:
-            raise ValueError(
-                "unknown parameter(s) " + ", ".join(map(repr, bad))
-                + f"; expected some of {', '.join(PARAMETER_NAMES)}"
-            )
+        unknown = _unknown_names(changes)
+        if unknown:
+            raise ValueError(f"{unknown}; expected some of {', '.join(PARAMETER_NAMES)}")
         return dataclasses.replace(self, **changes)
 
     def _repr_html_(self) -> str:
@@ -318,6 +310,19 @@ class BenchmarkParameters:
             f"<th>unit</th><th>description</th></tr></thead><tbody>{rows}"
             "</tbody></table>"
         )
+
+
+def _unknown_names(keys: Iterable[Any]) -> str:
+    """``"unknown parameter(s) 'x' (did you mean 'X'?), ..."``, or ``""`` if all are known."""
+    lower = {n.lower(): n for n in PARAMETER_NAMES}
+    described = []
+    for key in keys:
+        if key in _FIELDS:
+            continue
+        close = difflib.get_close_matches(str(key).lower(), lower, n=1)
+        hint = f" (did you mean {lower[close[0]]!r}?)" if close else ""
+        described.append(f"{key!r}{hint}")
+    return "unknown parameter(s) " + ", ".join(described) if described else ""
 
 
 _FIELDS = {

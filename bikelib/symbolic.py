@@ -13,8 +13,9 @@ from typing import Any
 
 import sympy as sm
 
+from . import notation
 from .model import QUANTITY_NAMES, intermediate_quantities, matrix_entries
-from .parameters import PARAMETER_NAMES, BenchmarkParameters
+from .parameters import PARAMETER_NAMES, POSITIVE_NAMES, BenchmarkParameters, benchmark
 
 __all__ = [
     "parameter_symbols", "symbolic_quantities", "symbolic_matrices", "exact_benchmark_values",
@@ -23,16 +24,9 @@ __all__ = [
     "dependence_table",
 ]
 
-#: LaTeX symbols of the intermediate quantities, keyed by the names of ``QUANTITY_NAMES``.
-QUANTITY_LATEX: dict[str, str] = {
-    "mT": "m_T", "xT": "x_T", "zT": "z_T",
-    "ITxx": "I_{Txx}", "ITxz": "I_{Txz}", "ITzz": "I_{Tzz}",
-    "mA": "m_A", "xA": "x_A", "zA": "z_A",
-    "IAxx": "I_{Axx}", "IAxz": "I_{Axz}", "IAzz": "I_{Azz}",
-    "uA": "u_A", "IAll": r"I_{A\lambda\lambda}", "IAlx": r"I_{A\lambda x}",
-    "IAlz": r"I_{A\lambda z}", "mu": r"\mu",
-    "SR": "S_R", "SF": "S_F", "ST": "S_T", "SA": "S_A",
-}
+#: LaTeX symbols of the intermediate quantities, keyed by the names of
+#: ``QUANTITY_NAMES`` (kept once, in :mod:`bikelib.notation`).
+QUANTITY_LATEX: dict[str, str] = {s.name: s.symbol for s in notation.symbols("quantities")}
 
 
 def parameter_symbols() -> types.SimpleNamespace:
@@ -45,10 +39,9 @@ def parameter_symbols() -> types.SimpleNamespace:
     >>> sm.latex(p.IBxz), p.mB.is_positive
     ('I_{Bxz}', True)
     """
-    positive = {"w", "g", "rR", "rF", "mR", "mB", "mH", "mF"}
     return types.SimpleNamespace(**{
         name: sm.Symbol(BenchmarkParameters.symbol(name), real=True,
-                        positive=True if name in positive else None)
+                        positive=True if name in POSITIVE_NAMES else None)
         for name in PARAMETER_NAMES
     })
 
@@ -95,8 +88,6 @@ def exact_benchmark_values(p: Any = None) -> dict[sm.Symbol, sm.Expr]:
     >>> s[parameter_symbols().lam], s[parameter_symbols().IHxx]
     (pi/10, 1473/25000)
     """
-    from .parameters import benchmark
-
     p = parameter_symbols() if p is None else p
     values = benchmark().to_dict()
     subs = {getattr(p, k): sm.nsimplify(str(v)) for k, v in values.items() if k != "lam"}
@@ -129,12 +120,18 @@ def quantity_definitions(p: Any = None) -> dict[str, sm.Expr]:
     S_F + S_R
     """
     p = parameter_symbols() if p is None else p
-    syms = quantity_symbols()
+    as_symbols = _symbol_overrides()
     definitions = {}
     for name in QUANTITY_NAMES:
-        others = {k: (lambda s: lambda p, q: s)(syms[k]) for k in QUANTITY_NAMES if k != name}
+        others = {k: f for k, f in as_symbols.items() if k != name}
         definitions[name] = intermediate_quantities(p, sm.sin, sm.cos, overrides=others)[name]
     return definitions
+
+
+def _symbol_overrides() -> dict[str, Any]:
+    """Overrides that replace every intermediate quantity by its own symbol."""
+    syms = quantity_symbols()
+    return {k: (lambda s: lambda p, q: s)(syms[k]) for k in QUANTITY_NAMES}
 
 
 def matrices_in_quantities(p: Any = None) -> dict[str, sm.Matrix]:
@@ -144,9 +141,7 @@ def matrices_in_quantities(p: Any = None) -> dict[str, sm.Matrix]:
     m_T*z_T
     """
     p = parameter_symbols() if p is None else p
-    syms = quantity_symbols()
-    overrides = {k: (lambda s: lambda p, q: s)(syms[k]) for k in QUANTITY_NAMES}
-    entries = matrix_entries(p, sm.sin, sm.cos, overrides=overrides)
+    entries = matrix_entries(p, sm.sin, sm.cos, overrides=_symbol_overrides())
     return {k: sm.Matrix(v) for k, v in entries.items()}
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import benchmark, canonical_matrices
-from ..symbolic import dependence_table
+from ..symbolic import dependence_table, symbolic_matrices
 from ..thesis import thesis_quantities
 from . import answer
 
@@ -39,8 +39,8 @@ def k2_parameter_count() -> int:
     >>> k2_parameter_count()
     15
     """
-    table = dependence_table()
-    return len(set().union(*(names for key, names in table.items() if key[0] == "K2")))
+    table = dependence_table({"K2": symbolic_matrices()["K2"]})  # K2 only: 4 of 16 entries
+    return len(set().union(*table.values()))
 
 
 @answer("ex-front-frame-doubled", rtol=1e-6, unit="kg m^2",
