@@ -509,8 +509,7 @@ def build(copy_dir: Path = DEFAULT_COPY, out: Path = DEFAULT_OUT) -> int:
     jb = Path(sys.executable).with_name("jupyter-book")
     command = [str(jb) if jb.exists() else "jupyter-book", "build", str(copy_dir),
                "-W", "-n", "--keep-going", "--path-output", str(out)]
-    env = {**os.environ, "MPLBACKEND": os.environ.get("MPLBACKEND", "Agg")}
-    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     return subprocess.run(command, env=env).returncode
 
 

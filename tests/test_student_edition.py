@@ -11,7 +11,6 @@ otherwise), so a rerun with unchanged notebooks does not execute them again.
 
 import importlib.util
 import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -133,19 +132,11 @@ def test_normalised_fragments_survive_rendering():
 
 
 # -- builds ---------------------------------------------------------------------------
-def _jupyter_book(src, out):
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
-    subprocess.run([str(Path(sys.executable).with_name("jupyter-book")), "build", str(src), "-W", "-n",
-                    "--keep-going", "--path-output", str(out), "-q"], check=True, env=env,
-                   capture_output=True)
-
-
 @pytest.fixture(scope="module")
 def fixture_builds(tmp_path_factory):
     """The fixture book built in full and as the student edition."""
     tmp = tmp_path_factory.mktemp("student")
-    _jupyter_book(FIXTURE, tmp / "full")
+    assert se.build(FIXTURE, tmp / "full") == 0, "the full build of the fixture book failed"
     assert se.main(["--src", str(FIXTURE), "--copy", str(tmp / "src"), "--out", str(tmp / "student")]) == 0
     return tmp / "full", tmp / "student"
 
