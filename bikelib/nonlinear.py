@@ -43,7 +43,7 @@ import dataclasses
 import functools
 import time
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import sympy as sm
@@ -77,7 +77,7 @@ COORDINATE_NAMES = ("x", "y", "psi", "phi", "theta", "thetaR", "delta", "thetaF"
 SPEED_NAMES = ("psi_dot", "phi_dot", "theta_dot", "thetaR_dot", "delta_dot", "thetaF_dot")
 _INDEPENDENT = (1, 3, 4)  # roll rate, rear wheel rate, steer rate
 _DEPENDENT = (0, 2, 5)  # yaw rate, pitch rate, front wheel rate
-#: Indices into the state of the 11 states [q (8), phi', thetaR', delta'].
+#: Number of entries of the state: the 8 coordinates, then phi', thetaR', delta'.
 _N_STATES = 11
 
 
@@ -338,8 +338,13 @@ def _stack(values: Sequence[Any], shape: tuple[int, ...]) -> np.ndarray:
     return out
 
 
-def _dependent_speeds(num: NumericWhipple, q: Any, ui: Any, pv: Any, shape: tuple) -> np.ndarray:
-    """All six speeds, shape ``shape + (6,)``, from the three independent ones."""
+def _dependent_speeds(
+    num: NumericWhipple, q: Any, ui: Any, pv: Any, shape: tuple
+) -> tuple[np.ndarray, np.ndarray]:
+    """All six speeds, shape ``shape + (6,)``, from the three independent ones.
+
+    Also returns the constraint matrix ``A`` (shape ``shape + (3, 6)``) they solve.
+    """
     zeros6 = [0.0] * 6
     A = _stack(num.constraint(q, zeros6, [0.0, 0.0], pv), shape).reshape(shape + (3, 6))
     ui = np.moveaxis(np.broadcast_to(ui, (3,) + shape), 0, -1)
@@ -348,6 +353,30 @@ def _dependent_speeds(num: NumericWhipple, q: Any, ui: Any, pv: Any, shape: tupl
     u[..., list(_INDEPENDENT)] = ui
     u[..., list(_DEPENDENT)] = ud
     return u, A
+
+
+class _Speeds(NamedTuple):
+    """States with all six speeds solved (see :func:`_all_speeds`)."""
+
+    num: NumericWhipple
+    shape: tuple[int, ...]
+    q: list[Any]  # the 8 coordinates
+    u: np.ndarray  # the 6 speeds, shape + (6,)
+    ul: list[Any]  # the same as a list of 6 arrays, for the lambdified functions
+    A: np.ndarray  # the constraint matrix, shape + (3, 6)
+
+
+def _all_speeds(pv: np.ndarray, x: np.ndarray, *shapes: tuple[int, ...]) -> _Speeds:
+    """Coordinates and all six speeds of checked states ``x`` (11, ...).
+
+    ``pv`` are the raw parameter values (26, ...); the batch shape broadcasts
+    those of ``x``, ``pv`` and ``shapes`` (e.g. of the torques).
+    """
+    num = numeric_model()
+    shape = np.broadcast_shapes(x.shape[1:], pv.shape[1:], *shapes)
+    q = list(x[:8])
+    u, A = _dependent_speeds(num, q, x[8:], pv, shape)
+    return _Speeds(num, shape, q, u, list(np.moveaxis(u, -1, 0)), A)
 
 
 def _check_state(x: Any) -> np.ndarray:
@@ -400,11 +429,7 @@ def state_derivative(
 
 def _state_derivative(pv: np.ndarray, x: np.ndarray, T: np.ndarray) -> np.ndarray:
     """:func:`state_derivative` for raw parameter values ``pv`` (26, ...)."""
-    num = numeric_model()
-    shape = np.broadcast_shapes(x.shape[1:], pv.shape[1:], T.shape[1:])
-    q, ui = list(x[:8]), x[8:]
-    u, A = _dependent_speeds(num, q, ui, pv, shape)
-    ul = list(np.moveaxis(u, -1, 0))
+    num, shape, q, u, ul, A = _all_speeds(pv, x, T.shape[1:])
     Mu = _stack(num.mass_matrix(q, ul, list(T), pv), shape).reshape(shape + (6, 6))
     Fu = _stack(num.forcing(q, ul, list(T), pv), shape)
     Adu = _stack(num.constraint_rate(q, ul, list(T), pv), shape)
@@ -473,13 +498,9 @@ def forward_speed(p: BenchmarkParameters, x: Any) -> np.ndarray:
     >>> float(forward_speed(benchmark(), initial_state(benchmark(), 4.0, roll_rate=0.5)))
     4.0
     """
-    num = numeric_model()
-    x = _check_state(x)
     pv = _param_values(p)
-    shape = np.broadcast_shapes(x.shape[1:], pv.shape[1:])
-    u, _ = _dependent_speeds(num, list(x[:8]), x[8:], pv, shape)
-    return np.broadcast_to(num.speed(list(x[:8]), list(np.moveaxis(u, -1, 0)),
-                                     [0.0, 0.0], pv)[0], shape).copy()
+    s = _all_speeds(pv, _check_state(x))
+    return np.broadcast_to(s.num.speed(s.q, s.ul, [0.0, 0.0], pv)[0], s.shape).copy()
 
 
 def energy(p: BenchmarkParameters, x: Any) -> np.ndarray:
@@ -498,13 +519,8 @@ def energy(p: BenchmarkParameters, x: Any) -> np.ndarray:
     >>> bool(kinetic > 0.5 * 94 * 1.0**2)  # more than the translation: the wheels spin
     True
     """
-    num = numeric_model()
-    x = _check_state(x)
     pv = _param_values(p)
-    shape = np.broadcast_shapes(x.shape[1:], pv.shape[1:])
-    q = list(x[:8])
-    u, _ = _dependent_speeds(num, q, x[8:], pv, shape)
-    ul = list(np.moveaxis(u, -1, 0))
+    num, shape, q, u, ul, _ = _all_speeds(pv, _check_state(x))
     Mu = _stack(num.mass_matrix(q, ul, [0.0, 0.0], pv), shape).reshape(shape + (6, 6))
     kinetic = 0.5 * np.einsum("...i,...ij,...j->...", u, Mu, u)
     return kinetic + np.broadcast_to(num.potential(q, ul, [0.0, 0.0], pv)[0], shape)
@@ -728,14 +744,16 @@ def linear_response(p: BenchmarkParameters, v: float, x0: Any, t: Any) -> np.nda
     v
         Forward speed [m/s].
     x0
-        Initial ``[phi, delta, phi_dot, delta_dot]`` [rad, rad/s].
+        Initial ``[phi, delta, phi_dot, delta_dot]`` [rad, rad, rad/s, rad/s].
     t
         Times [s], shape ``(n,)``.
 
     Returns
     -------
     numpy.ndarray
-        States, shape ``(4, n)``.
+        States, shape ``(4, n)``: :func:`bikelib.stability.free_response`
+        (which checks the input), transposed: time along the last axis, as
+        in ``Simulation.linear_state``.
 
     Examples
     --------
@@ -744,13 +762,6 @@ def linear_response(p: BenchmarkParameters, v: float, x0: Any, t: Any) -> np.nda
     >>> x[:, 0].tolist()
     [0.0, 0.0, 0.1, 0.0]
     """
-    from scipy.linalg import expm
+    from .stability import free_response
 
-    from .model import state_matrices
-
-    A, _ = state_matrices(p, float(v))
-    times = np.asarray(t, dtype=float)
-    x0 = np.asarray(x0, dtype=float)
-    if x0.shape != (4,):
-        raise ValueError(f"x0 has shape {x0.shape}: must be (4,) [phi, delta, phi', delta']")
-    return (expm(times[:, None, None] * A) @ x0).T
+    return free_response(p, v, x0, t).T

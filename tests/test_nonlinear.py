@@ -6,6 +6,8 @@ import pytest
 import bikelib
 from bikelib import nonlinear as nl
 
+from .test_benchmark_values import C1_PUB, K0_PUB, K2_PUB, M_PUB
+
 
 @pytest.fixture(scope="module")
 def model():
@@ -28,22 +30,21 @@ def test_derivation_is_fast_enough(model):
 @pytest.mark.slow
 def test_linearised_matrices_equal_benchmark(model):
     p = bikelib.benchmark()
-    for mine, ref in zip(nl.linearised_matrices(p), bikelib.canonical_matrices(p)):
+    mats = nl.linearised_matrices(p)  # the slow step, once
+    for mine, ref in zip(mats, bikelib.canonical_matrices(p)):
         np.testing.assert_allclose(mine, ref, rtol=0, atol=1e-10)
     # published values of the benchmark (Meijaard et al. 2007, eq. 5.3)
-    M, C1, K0, K2 = nl.linearised_matrices(p)
-    np.testing.assert_allclose(M, [[80.81722, 2.31941332208709], [2.31941332208709, 0.29784188199686]],
-                               rtol=0, atol=1e-10)
-    np.testing.assert_allclose(K2, [[0, 76.59734589573222], [0, 2.65431523794604]], rtol=0, atol=1e-10)
+    for mine, pub in zip(mats, (M_PUB, C1_PUB, K0_PUB, K2_PUB)):
+        np.testing.assert_allclose(mine, pub, rtol=0, atol=1e-10)
 
 
 @pytest.mark.slow
 def test_linearised_matrices_equal_closed_form_at_random_bicycles(model, random_bicycles):
     bikes = random_bicycles[:6]
     mats = nl.linearised_matrices(bikes)  # one batched evaluation
-    for mine, name in zip(mats, ("M", "C1", "K0", "K2")):
-        ref = np.stack([bikelib.canonical_matrices(b)[("M", "C1", "K0", "K2").index(name)]
-                        for b in bikes])
+    refs = [bikelib.canonical_matrices(b) for b in bikes]  # once per bicycle
+    for k, (mine, name) in enumerate(zip(mats, ("M", "C1", "K0", "K2"))):
+        ref = np.stack([r[k] for r in refs])
         assert np.abs(mine - ref).max() < 1e-10, name
 
 
@@ -128,12 +129,15 @@ def test_linearisation_error_is_second_order(model):
 def test_linear_response_matches_eigenvalues():
     p = bikelib.benchmark()
     v = 5.0
-    x = nl.linear_response(p, v, [0.0, 0.0, 1.0, 0.0], [0.0, 2.0])
-    A, _ = bikelib.state_matrices(p, v)
-    from scipy.linalg import expm
-
-    np.testing.assert_allclose(x[:, 1], expm(2.0 * A) @ [0, 0, 1, 0], rtol=1e-12)
-    with pytest.raises(ValueError, match="x0 has shape"):
+    x0 = np.array([0.0, 0.0, 1.0, 0.0])
+    t = np.array([0.0, 0.5, 2.0])
+    x = nl.linear_response(p, v, x0, t)
+    assert x.shape == (4, 3)
+    # modal solution: x(t) = V diag(exp(lambda t)) V^-1 x0, independent of expm
+    lam, V = np.linalg.eig(bikelib.state_matrices(p, v)[0])
+    modal = (V @ (np.exp(lam[:, None] * t) * np.linalg.solve(V, x0)[:, None])).real
+    np.testing.assert_allclose(x, modal, rtol=1e-10, atol=1e-12)
+    with pytest.raises(ValueError, match="x0 = .*must be 4 finite numbers"):
         nl.linear_response(p, v, [0.0, 1.0], [0.0, 1.0])
 
 
