@@ -275,16 +275,24 @@ def _toc_entries(entries: list) -> Iterator[str]:
             yield from _toc_entries(entry.get(key, []))
 
 
+def toc_files(src: Path = ROOT) -> list[str]:
+    """Every ``file`` of the book's ``_toc.yml`` as written there, in order.
+
+    The root first, then every part's, chapter's and section's file.
+    """
+    import yaml
+
+    toc = yaml.safe_load((Path(src) / "_toc.yml").read_text(encoding="utf-8"))
+    return [toc["root"], *_toc_entries(toc.get("parts", []) + toc.get("chapters", []))]
+
+
 def toc_documents(src: Path = ROOT) -> list[Path]:
     """The documents of the book's ``_toc.yml`` (relative paths with suffix), in order.
 
     These are the pages that are built, so the ones searched for leaks.
     """
-    import yaml
-
-    toc = yaml.safe_load((Path(src) / "_toc.yml").read_text(encoding="utf-8"))
     docs = []
-    for name in [toc["root"], *_toc_entries(toc.get("parts", []) + toc.get("chapters", []))]:
+    for name in toc_files(src):
         found = [Path(name).with_suffix(sfx) for sfx in (".ipynb", ".md")
                  if (Path(src) / name).with_suffix(sfx).exists()]
         docs += found[:1]

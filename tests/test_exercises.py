@@ -1,9 +1,7 @@
 """bikelib.exercises: feedback without the answer, and a registry that matches the book."""
 
-import importlib.util
+import functools
 import re
-import sys
-from pathlib import Path
 
 import nbformat
 import numpy as np
@@ -11,8 +9,7 @@ import pytest
 
 from bikelib import benchmark, exercises, stable_speed_range
 from bikelib.exercises import _REGISTRY, check, register_answer
-
-ROOT = Path(__file__).resolve().parents[1]
+from tests.conftest import ROOT, student_edition
 
 
 @pytest.fixture
@@ -85,17 +82,10 @@ def test_every_registered_answer_has_a_compute_and_a_hint():
 
 
 # -- the registry and the book agree ---------------------------------------------------
-def _tool():
-    spec = importlib.util.spec_from_file_location("student_edition", ROOT / "scripts" / "student_edition.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-def _book():
+@functools.cache
+def _book() -> tuple[set[str], str]:
     """Exercise labels of the book, and the source of every solution cell."""
-    se = _tool()
+    se = student_edition()
     labels, solutions = set(), []
     for rel in se.book_files(ROOT):
         if rel.suffix == ".ipynb":

@@ -1,27 +1,9 @@
 """The notebooks as committed: in the table of contents, and without outputs."""
 
-from pathlib import Path
-
 import nbformat
 import pytest
-import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def _toc_files(entries):
-    for entry in entries:
-        if "file" in entry:
-            yield entry["file"]
-        for key in ("parts", "chapters", "sections"):
-            yield from _toc_files(entry.get(key, []))
-
-
-def toc_notebooks() -> set[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"], *_toc_files(toc.get("parts", []) + toc.get("chapters", []))]
-    return {f for f in files if (ROOT / f"{f}.ipynb").exists()}
-
+from tests.conftest import ROOT, toc_notebooks
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -29,7 +11,7 @@ NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 def test_every_notebook_is_in_the_toc_and_back():
     """nbval runs notebooks/; this makes that the same set as _toc.yml's."""
     on_disk = {str(p.relative_to(ROOT).with_suffix("")) for p in NOTEBOOKS}
-    in_toc = toc_notebooks()
+    in_toc = set(toc_notebooks())
     assert in_toc, "no notebook in _toc.yml"
     assert on_disk == in_toc, (on_disk - in_toc, in_toc - on_disk)
 

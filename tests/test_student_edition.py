@@ -9,28 +9,16 @@ its execution cache (in ``_build/student`` unless ``STUDENT_EDITION_OUT`` says
 otherwise), so a rerun with unchanged notebooks does not execute them again.
 """
 
-import importlib.util
 import os
-import sys
 from pathlib import Path
 
 import nbformat
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.conftest import ROOT, student_edition, toc_notebooks
+
 FIXTURE = ROOT / "tests" / "fixtures" / "student_book"
-
-
-def _load_tool():
-    """Import scripts/student_edition.py (a script, not a package) by its path."""
-    spec = importlib.util.spec_from_file_location("student_edition", ROOT / "scripts" / "student_edition.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up here
-    spec.loader.exec_module(module)
-    return module
-
-
-se = _load_tool()
+se = student_edition()
 md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
 SOL = {"tags": ["solution"]}
 
@@ -111,6 +99,18 @@ def test_toc_documents_are_the_built_pages():
     assert se.toc_documents(FIXTURE) == [Path("intro.md"), Path("exercises.ipynb")]
 
 
+def test_the_toc_walk_includes_the_root_and_sections(tmp_path):
+    """One walk of _toc.yml serves every test: a notebook added as a section is not missed."""
+    (tmp_path / "_toc.yml").write_text("format: jb-book\nroot: index\nparts:\n  - caption: P\n"
+                                       "    chapters:\n      - file: a\n        sections:\n"
+                                       "          - file: a/b\n")
+    assert se.toc_files(tmp_path) == ["index", "a", "a/b"]
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "b.ipynb").write_text("{}")
+    (tmp_path / "index.md").write_text("# Index")
+    assert se.toc_documents(tmp_path) == [Path("index.md"), Path("a/b.ipynb")]
+
+
 def test_student_sources_are_written_only_when_changed(tmp_path):
     dest = tmp_path / "copy"
     first = se.write_student_sources(FIXTURE, dest)
@@ -175,10 +175,8 @@ def test_student_edition_of_the_book_leaks_no_solution():
     # positive control: every exercise statement of the book is found in the student site
     html_text = "\n".join(se.site_text(page) for page in se.html_dir(out).rglob("*.html"))
     unseen = []
-    for rel in se.toc_documents(ROOT):
-        if rel.suffix != ".ipynb":
-            continue
-        for cell in nbformat.read(ROOT / rel, as_version=4).cells:
+    for notebook in toc_notebooks():
+        for cell in nbformat.read(ROOT / f"{notebook}.ipynb", as_version=4).cells:
             if cell.cell_type == "markdown" and se.exercise_labels(cell.source):
                 pieces = [f for f in se.fragments(cell.source) if len(f) >= 16]
                 if not any(f in html_text for f in pieces):

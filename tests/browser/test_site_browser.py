@@ -14,9 +14,9 @@ from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 import pytest
-import yaml
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.conftest import toc_files
+
 
 # After load: wait for MathJax's first typeset, then report what the reader got.
 INSPECT_PAGE = """async () => {
@@ -62,22 +62,6 @@ class PageReport:
     formulas: int = 0
     links: list[str] = field(default_factory=list)
     ids: set[str] = field(default_factory=set)
-
-
-def toc_pages() -> list[str]:
-    """The pages of _toc.yml (root first), as paths without suffix."""
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    pages = [toc["root"]]
-
-    def walk(entries):
-        for e in entries:
-            if "file" in e:
-                pages.append(e["file"])
-            for key in ("parts", "chapters", "sections"):
-                walk(e.get(key, []))
-
-    walk(toc.get("parts", []) + toc.get("chapters", []))
-    return pages
 
 
 def visit(context, base: str, path: str, shot: Path | None, redirect: bool) -> PageReport:
@@ -138,7 +122,7 @@ def screenshots(site: Path) -> Path:
 @pytest.fixture(scope="session")
 def crawl(site: Path, site_url: str, browser_context, screenshots: Path) -> dict[str, PageReport]:
     """Every HTML page of the site, visited once; chapters are photographed."""
-    chapters = {f"{p}.html" for p in toc_pages()}
+    chapters = {f"{p}.html" for p in toc_files()}
     pages = sorted(str(p.relative_to(site)) for p in site.rglob("*.html")
                    if not p.relative_to(site).parts[0].startswith("_"))
     return {path: visit(browser_context, site_url, path,
@@ -153,7 +137,7 @@ def _problems(crawl: dict[str, PageReport], attr: str) -> dict[str, list[str]]:
 
 
 def test_every_chapter_is_in_the_crawl(crawl):
-    missing = [p for p in toc_pages() if f"{p}.html" not in crawl]
+    missing = [p for p in toc_files() if f"{p}.html" not in crawl]
     assert not missing, f"pages of _toc.yml not built: {missing}"
     assert "search.html" in crawl and "genindex.html" in crawl
 
@@ -211,7 +195,7 @@ def test_no_broken_internal_links(crawl, site, site_url):
 
 def test_a_screenshot_of_each_chapter(crawl, screenshots):
     shots = {p.name: p.stat().st_size for p in screenshots.glob("*.png")}
-    expected = {p.replace("/", "__") + ".png" for p in toc_pages()}
+    expected = {p.replace("/", "__") + ".png" for p in toc_files()}
     assert expected <= set(shots), expected - set(shots)
     assert all(size > 10_000 for size in shots.values()), shots
 

@@ -19,6 +19,7 @@ import pytest
 import yaml
 
 import bikelib
+from tests.conftest import toc_notebooks
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -144,12 +145,6 @@ def numbered_chapters() -> list[str]:
             for c in part.get("chapters", [])]
 
 
-def notebook_pages() -> list[str]:
-    """Every page of _toc.yml that is a notebook."""
-    files = [c["file"] for part in toc().get("parts", []) for c in part.get("chapters", [])]
-    return [f for f in files if (ROOT / f"{f}.ipynb").is_file()]
-
-
 def test_chapters_are_numbered_in_order(site):
     chapters = numbered_chapters()
     assert chapters, "no numbered part in _toc.yml"
@@ -186,7 +181,7 @@ def test_figures_equations_and_tables_are_numbered_by_chapter(site):
 
 def test_figures_are_images_not_text(site):
     """A figure cell shows an image (a figure left as its text repr is a defect)."""
-    for page in notebook_pages():
+    for page in toc_notebooks():
         html = (site / f"{page}.html").read_text(encoding="utf-8")
         assert "&lt;Figure size" not in html, \
             f"{page}: a matplotlib figure rendered as text, not as an image"
@@ -198,7 +193,7 @@ def test_figures_are_images_not_text(site):
                     assert (site / page).parent.joinpath(unquote(src)).resolve().is_file(), src
 
 
-@pytest.mark.parametrize("page", notebook_pages())
+@pytest.mark.parametrize("page", toc_notebooks())
 def test_each_notebook_page_has_a_download_button(site, page):
     html = (site / f"{page}.html").read_text(encoding="utf-8")
     name = Path(page).name
