@@ -19,7 +19,7 @@ MATHJAX_STAMP   := $(MATHJAX_DIR)/.installed-$(MATHJAX_VERSION)
 MATHJAX_PARTS   := tex-mml-chtml.js input/tex/extensions output/chtml/fonts/woff-v2 ui a11y
 MATHJAX_SRC      = $$($(BIN)/python -c 'import mathjax, pathlib; print(pathlib.Path(mathjax.__file__).parent / "static" / "mathjax")')
 
-.PHONY: book test bench clean help mathjax
+.PHONY: book test bench clean help mathjax student
 
 help:
 	@echo "make book   build the HTML site into _build/html (warnings are errors)"
@@ -60,6 +60,5 @@ clean:
 
 # The student edition: a copy of the sources without solutions in
 # _build/student-src, built like the book and searched for leaked solutions.
-.PHONY: student
 student: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/python scripts/student_edition.py

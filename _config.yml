@@ -36,7 +36,7 @@ launch_buttons:
   thebe: false
 
 sphinx:
-  # book/_ext/offline_site.py: local MathJax check, inline figures, no source maps
+  # book/_ext/offline_site.py: local MathJax check, inline figures, no thebe, no source maps
   local_extensions:
     offline_site: book/_ext
   extra_extensions:
