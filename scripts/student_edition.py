@@ -1,15 +1,13 @@
 """Write and build the student edition of the book: the book without its solutions.
 
-A copy of the sources loses each notebook cell tagged ``solution`` (nbconvert's
-``TagRemovePreprocessor``; every cell of a gated solution bears the tag, and the
-lint that every command runs first names each cell that does not) and each
-``{solution}`` or ``{solution-start}`` ... ``{solution-end}`` of the Markdown pages
-and remaining markdown cells (found by markdown-it-py). It is built by the book's
-command (``jupyter-book build -W -n --keep-going``), with sphinx-exercise's
-``hide_solutions`` as a second safeguard; then its site (pages, ``_sources``,
-downloadable notebooks) is searched for every distinctive line of every solution
-of the full book, and a line found fails the command. Only changed files of the
-copy are written, so a rebuild reads (and executes, inline) only changed pages.
+A copy of the sources loses the notebook cells tagged ``solution`` (nbconvert's
+``TagRemovePreprocessor``; a lint, run first, names every cell of a solution left
+untagged) and every ``{solution}`` or ``{solution-start}`` ... ``{solution-end}``
+of the Markdown (found by markdown-it-py). Only changed files of the copy are
+written, so a rebuild reads and executes only changed pages. It is built by the
+book's command, with sphinx-exercise's ``hide_solutions`` as a second safeguard;
+then its pages, ``_sources`` and notebooks are searched for every distinctive
+line of every solution of the full book, and a line found fails the command.
 
     python scripts/student_edition.py            # write, build, verify (make student)
     python scripts/student_edition.py --no-build # only write the stripped copy
@@ -45,6 +43,7 @@ _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)
 _DIRECTIVE = re.compile(r"\{([\w:.-]+)\}\s*(\S*)")
 _SKIP = re.compile(r"^\s*(`{3,}|~{3,}|:{3,}|:[\w-]+:)")  # fences and directive options
 _HIDDEN = re.compile(r"\{[\w:.-]+\}`[^`]*`|\]\([^)]*\)|<[^>]+>")  # roles, link targets: rendered otherwise
+_TEXT_SUFFIXES = {".html", ".txt", ".md", ".ipynb", ".js", ".json", ".py"}
 
 
 def directives(text: str) -> list[tuple[str, str, int, int]]:
@@ -72,28 +71,14 @@ def strip_markdown(text: str) -> tuple[str, list[str]]:
     """
     lines, ranges, start = text.split("\n"), [], None
     for name, _, first, end in directives(text):
-        if name == "solution" and start is None:
-            ranges.append((first, end))
-        elif name == "solution-start" and start is None:
-            start = first
-        elif name == "solution-end" and start is not None:
+        if start is None and name in ("solution", "solution-start"):
+            ranges, start = (ranges + [(first, end)], None) if name == "solution" else (ranges, first)
+        elif start is not None and name == "solution-end":
             ranges, start = ranges + [(start, end)], None
     ranges += [(start, len(lines))] if start is not None else []
     drop = {i for first, end in ranges for i in range(first, end)}
-    return (
-        "\n".join(line for i, line in enumerate(lines) if i not in drop),
-        ["\n".join(lines[first:end]) for first, end in ranges],
-    )
-
-
-def exercise_labels(text: str) -> list[str]:
-    """The labels of the ``{exercise}`` directives of a MyST text."""
-    return [
-        m[1]
-        for tok in _MYST.parse(text)
-        if re.match(r"\{exercise(-start)?\}", tok.info.strip())
-        for m in re.finditer(r"^:label:\s*(\S+)\s*$", tok.content, re.M)
-    ]
+    kept = "\n".join(line for i, line in enumerate(lines) if i not in drop)
+    return kept, ["\n".join(lines[first:end]) for first, end in ranges]
 
 
 def solution_cells(nb: nbformat.NotebookNode) -> list[int]:
@@ -102,27 +87,22 @@ def solution_cells(nb: nbformat.NotebookNode) -> list[int]:
 
 
 def lint_notebook(nb: nbformat.NotebookNode, name: str = "notebook") -> list[str]:
-    """Problems with the solution convention of CONTRIBUTING.md, as messages naming notebook and cell:
-
-    a cell of a solution (with a ``{solution}``, or from a ``{solution-start}`` to its ``{solution-end}``)
-    without the tag ``solution``, a tagged cell outside the solutions, an unclosed ``{solution-start}``."""
+    """Breaches of CONTRIBUTING.md's solution convention, each naming notebook and cell: a cell of a
+    solution (a ``{solution}``, or ``{solution-start}`` to ``{solution-end}``) without the tag ``solution``,
+    a tagged cell outside the solutions, an unclosed ``{solution-start}``."""
     problems, open_at, tagged_cells = [], None, solution_cells(nb)
     for i, cell in enumerate(nb.cells):
-        names = [
-            n
-            for n, *_ in directives(cell.source)
-            if n.startswith("solution") and cell.cell_type == "markdown"
-        ]
+        md = cell.cell_type == "markdown"
+        names = [n for n, *_ in directives(cell.source) if md and n.startswith("solution")]
         inside, tagged = bool(names) or open_at is not None, i in tagged_cells
-        if inside and not tagged:
-            problems.append(f"{name}: cell {i} is part of a solution but is not tagged {TAG!r}")
-        elif tagged and not inside:
-            problems.append(f"{name}: cell {i} is tagged {TAG!r} but is not inside a solution")
+        if inside != tagged:
+            where = "is part of a solution but is not tagged {!r}" if inside else "is tagged {!r} but is not"
+            problems.append(f"{name}: cell {i} {where.format(TAG)}" + " inside a solution" * tagged)
         for n in names:
             open_at = i if n == "solution-start" else None if n == "solution-end" else open_at
-    return problems + [f"{name}: the solution opened in cell {open_at} has no {{solution-end}}"] * (
-        open_at is not None
-    )
+    if open_at is not None:
+        problems.append(f"{name}: the solution opened in cell {open_at} has no {{solution-end}}")
+    return problems
 
 
 def strip_notebook(nb: nbformat.NotebookNode) -> tuple[nbformat.NotebookNode, list[str]]:
@@ -141,24 +121,15 @@ def strip_notebook(nb: nbformat.NotebookNode) -> tuple[nbformat.NotebookNode, li
 
 def book_files(src: Path = ROOT) -> list[Path]:
     """Every file of the book's sources below ``src`` (relative paths), sorted."""
-    return [
-        p.relative_to(src)
-        for p in sorted(Path(src).rglob("*"))
-        if p.is_file() and not NOT_BOOK.intersection(p.relative_to(src).parts)
-    ]
-
-
-def toc_files(src: Path = ROOT) -> list[str]:
-    """Every document of the book's ``_toc.yml`` as written there (sphinx-external-toc's parser), root first."""
-    return list(parse_toc_yaml(Path(src) / "_toc.yml"))
+    paths = (p.relative_to(src) for p in sorted(Path(src).rglob("*")) if p.is_file())
+    return [p for p in paths if not NOT_BOOK.intersection(p.parts)]
 
 
 def toc_documents(src: Path = ROOT) -> list[Path]:
-    """The documents of ``_toc.yml`` (relative paths with suffix, the ``.ipynb`` if both exist), in order."""
-    found = [
-        [p for p in (Path(f).with_suffix(".ipynb"), Path(f).with_suffix(".md")) if (Path(src) / p).exists()]
-        for f in toc_files(src)
-    ]
+    """The documents of ``_toc.yml`` (sphinx-external-toc's parser), root first: relative paths with
+    suffix, the ``.ipynb`` if both exist."""
+    names, src = parse_toc_yaml(Path(src) / "_toc.yml"), Path(src)
+    found = ([p for s in (".ipynb", ".md") if (src / (p := Path(f).with_suffix(s))).exists()] for f in names)
     return [docs[0] for docs in found if docs]
 
 
@@ -205,12 +176,8 @@ def write_student_sources(src: Path = ROOT, dest: Path = DEFAULT_COPY) -> Simple
 
 def lint_book(src: Path = ROOT) -> list[str]:
     """:func:`lint_notebook` of every notebook of the book at ``src``."""
-    return [
-        problem
-        for rel in book_files(src)
-        if rel.suffix == ".ipynb"
-        for problem in lint_notebook(nbformat.read(Path(src) / rel, as_version=4), str(rel))
-    ]
+    notebooks = [rel for rel in book_files(src) if rel.suffix == ".ipynb"]
+    return [msg for rel in notebooks for msg in lint_notebook(nbformat.read(Path(src) / rel, 4), str(rel))]
 
 
 def normalise(text: str) -> str:
@@ -224,25 +191,16 @@ def normalise(text: str) -> str:
 
 def fragments(source: str) -> list[str]:
     """Normalised pieces of a source that are rendered verbatim (fence and option lines skipped)."""
-    return [
-        words
-        for line in source.split("\n")
-        if not _SKIP.match(line)
-        for words in map(normalise, _HIDDEN.split(line))
-        if words
-    ]
+    lines = [line for line in source.split("\n") if not _SKIP.match(line)]
+    return [words for line in lines for words in map(normalise, _HIDDEN.split(line)) if words]
 
 
 def distinctive_fragments(
     solutions: list[str], elsewhere: str, min_chars: int = 16, min_words: int = 3
 ) -> set[str]:
     """Fragments of the solutions long enough and not in ``elsewhere``, the normalised rest of the book."""
-    return {
-        words
-        for source in solutions
-        for words in fragments(source)
-        if len(words) >= min_chars and words.count(" ") + 1 >= min_words and words not in elsewhere
-    }
+    pieces = {words for source in solutions for words in fragments(source) if words not in elsewhere}
+    return {words for words in pieces if len(words) >= min_chars and words.count(" ") + 1 >= min_words}
 
 
 def site_text(path: Path) -> str:
@@ -258,11 +216,9 @@ def site_text(path: Path) -> str:
 def find_leaks(site: Path, frags: set[str]) -> dict[str, list[str]]:
     """``{fragment: [files]}``: where below ``site`` (in its text files, not ``_static`` nor ``.doctrees``)."""
     texts = {
-        str(p.relative_to(site)): site_text(p)
-        for p in sorted(Path(site).rglob("*"))
-        if p.is_file()
-        and p.suffix in {".html", ".txt", ".md", ".ipynb", ".js", ".json", ".py"}
-        and not any(part == "_static" or part.startswith(".") for part in p.relative_to(site).parts)
+        str(rel): site_text(site / rel)
+        for rel in (p.relative_to(site) for p in sorted(Path(site).rglob("*")) if p.is_file())
+        if rel.suffix in _TEXT_SUFFIXES and not any(part == "_static" or part[0] == "." for part in rel.parts)
     }
     found = {frag: [name for name, text in texts.items() if frag in text] for frag in sorted(frags)}
     return {frag: where for frag, where in found.items() if where}
@@ -271,20 +227,16 @@ def find_leaks(site: Path, frags: set[str]) -> dict[str, list[str]]:
 def solutions_and_rest(src: Path = ROOT) -> tuple[list[str], str]:
     """Sources of every solution of the book's pages, and the normalised text of all the rest."""
     versions = [student_version(Path(src) / rel) for rel in toc_documents(src)]
-    return [s for _, removed in versions for s in removed], normalise(
-        "\n".join(d.decode() for d, _ in versions)
-    )
+    rest = normalise("\n".join(data.decode() for data, _ in versions))
+    return [s for _, removed in versions for s in removed], rest
 
 
 def verify(src: Path = ROOT, out: Path = DEFAULT_OUT) -> dict[str, list[str]]:
     """Search the built site ``out/_build`` for every distinctive fragment of every solution of ``src``."""
     site = Path(out) / "_build"
     leaks = find_leaks(site, distinctive_fragments(*solutions_and_rest(src)))
-    shown = [
-        str(p.relative_to(site))
-        for p in sorted(site.rglob("*.html"))
-        if "_static" not in p.parts and 'class="solution' in p.read_text(encoding="utf-8", errors="replace")
-    ]
+    pages = [p for p in sorted(site.rglob("*.html")) if "_static" not in p.parts]
+    shown = [str(p.relative_to(site)) for p in pages if 'class="solution' in p.read_text(errors="replace")]
     return leaks | ({"<a rendered solution admonition>": shown} if shown else {})
 
 
@@ -298,11 +250,12 @@ def build(copy_dir: Path = DEFAULT_COPY, out: Path = DEFAULT_OUT) -> int:
 def main(argv: list[str] | None = None) -> int:
     """The command line; returns the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--src", type=Path, default=ROOT, help="the book's sources (default: the repository)")
-    parser.add_argument("--copy", type=Path, default=DEFAULT_COPY, help="where to write the student sources")
-    parser.add_argument(
-        "--out", type=Path, default=DEFAULT_OUT, help="build output (HTML in OUT/_build/html)"
-    )
+    for flag, default, text in [
+        ("--src", ROOT, "the book's sources (default: the repository)"),
+        ("--copy", DEFAULT_COPY, "where to write the student sources"),
+        ("--out", DEFAULT_OUT, "build output (HTML in OUT/_build/html)"),
+    ]:
+        parser.add_argument(flag, type=Path, default=default, help=text)
     parser.add_argument("--no-build", action="store_true", help="only write the stripped copy")
     parser.add_argument("--check", action="store_true", help="only lint the solution tags")
     args = parser.parse_args(argv)
@@ -311,25 +264,21 @@ def main(argv: list[str] | None = None) -> int:
     if args.check or problems:
         return int(bool(problems))
     edition = write_student_sources(args.src, args.copy)
+    pieces, files = sum(map(len, edition.removed.values())), len(edition.removed)
     print(
-        f"student sources in {args.copy}: {sum(map(len, edition.removed.values()))} solution piece(s) removed "
-        f"from {len(edition.removed)} file(s); {len(edition.written)} written, {len(edition.deleted)} stale deleted"
+        f"student sources in {args.copy}: {pieces} solution piece(s) removed from {files} file(s); ", end=""
     )
+    print(f"{len(edition.written)} written, {len(edition.deleted)} stale deleted")
     if args.no_build:
         return 0
     if status := build(args.copy, args.out):
         print(f"student edition: the build of {args.copy} failed (exit status {status})", file=sys.stderr)
         return status
-    if leaks := verify(args.src, args.out):
-        print(
-            "\n".join(
-                f"LEAK: the solution line {frag!r} is in {', '.join(where)}" for frag, where in leaks.items()
-            ),
-            file=sys.stderr,
-        )
-        return 1
-    print(f"student edition: {Path(args.out) / '_build' / 'html' / 'index.html'} (no solution found in it)")
-    return 0
+    for frag, where in (leaks := verify(args.src, args.out)).items():
+        print(f"LEAK: the solution line {frag!r} is in {', '.join(where)}", file=sys.stderr)
+    if not leaks:
+        print(f"student edition: {Path(args.out) / '_build/html/index.html'} (no solution found in it)")
+    return int(bool(leaks))
 
 
 if __name__ == "__main__":

@@ -2,14 +2,16 @@
 
 - a reproducible sample of random, physically valid bicycles;
 - :func:`student_edition`, the script ``scripts/student_edition.py`` imported
-  once, and through it :func:`toc_files` and :func:`toc_documents`, the one
-  walk of ``_toc.yml`` (root, parts, chapters and sections) that every test
-  uses (import them with ``from tests.conftest import ...``).
+  once, and through it :func:`toc_documents`, the one walk of ``_toc.yml``
+  (sphinx-external-toc's parser: root, parts, chapters and sections) that every
+  test uses (import them with ``from tests.conftest import ...``);
+- :func:`exercise_labels` of a MyST text (markdown-it-py, as the script).
 """
 
 import functools
 import importlib.util
 import os
+import re
 import site
 import subprocess
 import sys
@@ -21,6 +23,8 @@ from types import ModuleType
 
 import numpy as np
 import pytest
+from markdown_it import MarkdownIt
+from mdit_py_plugins.colon_fence import colon_fence_plugin
 
 from bikelib import BenchmarkParameters, benchmark
 
@@ -38,13 +42,28 @@ def student_edition() -> ModuleType:
 
 
 def toc_files() -> list[str]:
-    """Every ``file`` of the book's ``_toc.yml`` as written (no suffix), root first."""
-    return student_edition().toc_files(ROOT)
+    """Every document of the book's ``_toc.yml`` as written there (no suffix), root first."""
+    return [str(p.with_suffix("")) for p in toc_documents()]
 
 
 def toc_documents() -> list[Path]:
     """The documents of ``_toc.yml`` that exist, relative paths with suffix, root first."""
     return student_edition().toc_documents(ROOT)
+
+
+def exercise_labels(text: str) -> list[str]:
+    """The labels of the ``{exercise}`` directives of a MyST text.
+
+    >>> exercise_labels("```{exercise}\\n:label: ex-a\\nQ\\n```")
+    ['ex-a']
+    """
+    tokens = MarkdownIt("commonmark").use(colon_fence_plugin).parse(text)
+    return [
+        m[1]
+        for tok in tokens
+        if re.match(r"\{exercise(-start)?\}", tok.info.strip())
+        for m in re.finditer(r"^:label:\s*(\S+)\s*$", tok.content, re.M)
+    ]
 
 
 def toc_notebooks() -> list[str]:

@@ -9,7 +9,7 @@ import pytest
 
 from bikelib import benchmark, exercises, stable_speed_range
 from bikelib.exercises import _REGISTRY, check, register_answer
-from tests.conftest import ROOT, student_edition
+from tests.conftest import ROOT, exercise_labels, student_edition
 
 
 @pytest.fixture
@@ -111,11 +111,11 @@ def _book() -> tuple[set[str], str]:
             nb = nbformat.read(ROOT / rel, as_version=4)
             for cell in nb.cells:
                 if cell.cell_type == "markdown":
-                    labels.update(se.exercise_labels(cell.source))
+                    labels.update(exercise_labels(cell.source))
             solutions += [nb.cells[i].source for i in se.solution_cells(nb)]
         elif rel.suffix == ".md":
             text = (ROOT / rel).read_text()
-            labels.update(se.exercise_labels(text))
+            labels.update(exercise_labels(text))
             solutions += se.strip_markdown(text)[1]
     return labels, "\n".join(solutions)
 

@@ -18,7 +18,7 @@ import nbformat
 import pytest
 import yaml
 
-from tests.conftest import ROOT, student_edition, toc_notebooks
+from tests.conftest import ROOT, exercise_labels, student_edition, toc_notebooks
 
 FIXTURE = ROOT / "tests" / "fixtures" / "student_book"
 se = student_edition()
@@ -63,7 +63,7 @@ def test_directives_are_top_level_fences_of_every_kind():
         ("solution", "ex-b", 11, 14),
         ("solution", "", 14, 16),
     ]
-    assert se.exercise_labels(text) == ["ex-a"]
+    assert exercise_labels(text) == ["ex-a"]
 
 
 def test_strip_markdown_removes_plain_and_gated_solutions_only():
@@ -143,11 +143,12 @@ def test_the_toc_walk_includes_the_root_and_sections(tmp_path):
         "    chapters:\n      - file: a\n        sections:\n"
         "          - file: a/b\n"
     )
-    assert se.toc_files(tmp_path) == ["index", "a", "a/b"]
     (tmp_path / "a").mkdir()
     (tmp_path / "a" / "b.ipynb").write_text("{}")
     (tmp_path / "index.md").write_text("# Index")
-    assert se.toc_documents(tmp_path) == [Path("index.md"), Path("a/b.ipynb")]
+    assert se.toc_documents(tmp_path) == [Path("index.md"), Path("a/b.ipynb")]  # no file a: skipped
+    (tmp_path / "a.md").write_text("# A")
+    assert se.toc_documents(tmp_path) == [Path("index.md"), Path("a.md"), Path("a/b.ipynb")]
 
 
 def test_student_sources_are_written_only_when_changed(tmp_path):
@@ -262,10 +263,10 @@ def test_student_edition_of_the_book_leaks_no_solution():
     unseen = []
     for notebook in toc_notebooks():
         for cell in nbformat.read(ROOT / f"{notebook}.ipynb", as_version=4).cells:
-            if cell.cell_type == "markdown" and se.exercise_labels(cell.source):
+            if cell.cell_type == "markdown" and exercise_labels(cell.source):
                 pieces = [f for f in se.fragments(cell.source) if len(f) >= 16]
                 if not any(f in html_text for f in pieces):
-                    unseen += se.exercise_labels(cell.source)
+                    unseen += exercise_labels(cell.source)
     assert not unseen, f"exercises missing from the student site: {unseen}"
     for page in (html_dir / "_sources").rglob("*.ipynb"):
         nb = nbformat.read(page, as_version=4)
