@@ -87,9 +87,23 @@ sphinx:
     # cross-referenced; everything of bikelib must resolve.
     nitpick_ignore_regex:
       - ["py:(class|func|meth|data|obj|mod)", "(numpy|np|collections\\.abc|control|matplotlib|sympy|scipy|types|typing|os|pathlib)\\..*"]
+      # the aliases below by their names (autodoc_type_aliases); a signature with one is shown as
+      # written, so matplotlib's classes appear by their short names there
+      - ["py:class", "ArrayLike|ColorType|LegendLocType|Axes|Figure|FuncAnimation"]
+      # bikelib.model's type aliases are documented there as data, which a type in a
+      # signature (a py:class reference) does not find
+      - ["py:class", "(bikelib\\.model\\.)?(Value|ParameterSource|Override)"]
     # types in the signatures; grouped parameters ("M, C1, K0, K2") keep one
     # description instead of one copy per name
     autodoc_typehints: signature
+    # numpy's and matplotlib's type aliases are shown by name, not as their long unions
+    autodoc_type_aliases:
+      ArrayLike: numpy.typing.ArrayLike
+      ColorType: matplotlib.typing.ColorType
+      LegendLocType: matplotlib.typing.LegendLocType
+      Value: bikelib.model.Value
+      ParameterSource: bikelib.model.ParameterSource
+      Override: bikelib.model.Override
     napoleon_use_param: false
     napoleon_use_rtype: false
     # Offline site: MathJax is served from the site itself (`make mathjax`,

@@ -18,10 +18,10 @@ Controllers and observers are designed in :mod:`bikelib.design`.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
-from typing import Any
 
 import numpy as np
 from numpy.polynomial import chebyshev as Ch
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from .model import (
@@ -104,7 +104,7 @@ def _krylov(A: np.ndarray, B: np.ndarray) -> np.ndarray:
 
 
 def controllability_matrices(
-    p: BenchmarkParameters, v: Any, inputs: str | Sequence[str] = "T_delta"
+    p: BenchmarkParameters, v: ArrayLike, inputs: str | Sequence[str] = "T_delta"
 ) -> np.ndarray:
     r"""Controllability matrices :math:`[B, AB, A^2B, A^3B]` against speed.
 
@@ -136,7 +136,7 @@ def controllability_matrices(
 
 
 def observability_matrices(
-    p: BenchmarkParameters, v: Any, sensors: str | Sequence[str] = "delta"
+    p: BenchmarkParameters, v: ArrayLike, sensors: str | Sequence[str] = "delta"
 ) -> np.ndarray:
     r"""Observability matrices :math:`[C; CA; CA^2; CA^3]` against speed.
 
@@ -257,10 +257,11 @@ def uncontrollable_speeds(
     [0.025077854, 1.411024357]
     """
     names = _names(inputs, INPUT_NAMES, "inputs")
-    single = [
-        _rank_loss_speeds(lambda v, n=n: np.linalg.det(controllability_matrices(p, v, n)), v_range, 12)
-        for n in names
-    ]
+
+    def determinant(name: str) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda v: np.linalg.det(controllability_matrices(p, v, name))
+
+    single = [_rank_loss_speeds(determinant(n), v_range, 12) for n in names]
     return _common_speeds(single, lambda v: pbh_lost_mode(p, v, names)[1])
 
 
@@ -283,10 +284,11 @@ def unobservable_speeds(
     []
     """
     names = _names(sensors, STATE_NAMES, "sensors")
-    single = [
-        _rank_loss_speeds(lambda v, n=n: np.linalg.det(observability_matrices(p, v, n)), v_range, 12)
-        for n in names
-    ]
+
+    def determinant(name: str) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda v: np.linalg.det(observability_matrices(p, v, name))
+
+    single = [_rank_loss_speeds(determinant(n), v_range, 12) for n in names]
 
     def residual(v: np.ndarray) -> np.ndarray:
         A, _ = state_matrices(p, v)
@@ -320,7 +322,7 @@ def _pbh(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def pbh_lost_mode(
-    p: BenchmarkParameters, v: Any, inputs: str | Sequence[str] = "T_delta"
+    p: BenchmarkParameters, v: ArrayLike, inputs: str | Sequence[str] = "T_delta"
 ) -> tuple[np.ndarray, np.ndarray]:
     r"""The PBH test: which mode is hardest to reach from the inputs, at each speed.
 
@@ -392,7 +394,7 @@ def steer_uncontrollable_speeds(p: BenchmarkParameters) -> tuple[np.ndarray, np.
     return np.array(speeds)[order], np.array(modes)[order]
 
 
-def steer_torque_zeros(p: BenchmarkParameters, v: Any) -> dict[str, np.ndarray]:
+def steer_torque_zeros(p: BenchmarkParameters, v: ArrayLike) -> dict[str, np.ndarray]:
     r"""Zeros of the transfer functions from steer torque to roll and to steer.
 
     With :math:`P(s) = M s^2 + v C_1 s + g K_0 + v^2 K_2`, the transfer

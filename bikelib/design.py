@@ -19,10 +19,11 @@ design is possible at all (controllability, observability) is
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .controllability import input_matrix
 from .model import sorted_eigenvalues, state_matrices
@@ -65,7 +66,7 @@ def _first(mask: np.ndarray) -> tuple[int, ...]:
     return tuple(int(i) for i in np.unravel_index(np.flatnonzero(mask)[0], mask.shape))
 
 
-def _weight(X: Any, name: str, n: int, what: str, definite: bool) -> np.ndarray:
+def _weight(X: ArrayLike, name: str, n: int, what: str, definite: bool) -> np.ndarray:
     """A weight (or covariance) ``X`` checked: shape ``(..., n, n)``, finite, symmetric, (semi-)definite."""
     X = as_real_array(X, name, finite=False)  # not finite: refused below, with the rule
     if X.ndim < 2 and X.size == 1:
@@ -99,7 +100,9 @@ def _weight(X: Any, name: str, n: int, what: str, definite: bool) -> np.ndarray:
     return X
 
 
-def _shapes(A: Any, B: Any, a: str = "A", b: str = "B") -> tuple[np.ndarray, np.ndarray, int, int]:
+def _shapes(
+    A: ArrayLike, B: ArrayLike, a: str = "A", b: str = "B"
+) -> tuple[np.ndarray, np.ndarray, int, int]:
     """``A`` as ``(..., n, n)`` and ``B`` as ``(..., n, m)`` floats, or ValueError."""
     A, B = as_real_array(A, a), as_real_array(B, b)
     if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
@@ -109,7 +112,9 @@ def _shapes(A: Any, B: Any, a: str = "A", b: str = "B") -> tuple[np.ndarray, np.
     return A, B, A.shape[-1], B.shape[-1]
 
 
-def _riccati(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, need: str):
+def _riccati(
+    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, need: str
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Stabilising solution of the Riccati equation of a batch, the gain and the closed loop.
 
     ``need`` says, in a ValueError, what the problem must satisfy.
@@ -158,7 +163,7 @@ def _riccati(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, need: s
     return K, S, E
 
 
-def lqr(A: Any, B: Any, Q: Any, R: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def lqr(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""``control.lqr(A, B, Q, R)`` for a batch of systems at once: ``(K, S, E)``.
 
     Minimises :math:`\int_0^\infty x^T Q x + u^T R u \, dt` with ``u = -K x``.
@@ -213,7 +218,7 @@ def lqr(A: Any, B: Any, Q: Any, R: Any) -> tuple[np.ndarray, np.ndarray, np.ndar
     return _riccati(A, B, Q, R, "(A, B) must be stabilisable and (Q, A) detectable")
 
 
-def lqr_gains(A: Any, B: Any, Q: Any, R: Any) -> np.ndarray:
+def lqr_gains(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> np.ndarray:
     """The gains ``K`` of :func:`lqr` alone, ``(..., m, n)`` (``u = -K x``).
 
     Examples
@@ -228,7 +233,11 @@ def lqr_gains(A: Any, B: Any, Q: Any, R: Any) -> np.ndarray:
 
 
 def lqr_schedule(
-    p: BenchmarkParameters, speeds: Any, Q: Any, R: Any, inputs: str | Sequence[str] = "T_delta"
+    p: BenchmarkParameters,
+    speeds: ArrayLike,
+    Q: ArrayLike,
+    R: ArrayLike,
+    inputs: str | Sequence[str] = "T_delta",
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """LQR designed at every speed (a gain schedule), in one batched step: ``(K, S, E)``.
 
@@ -249,7 +258,9 @@ def lqr_schedule(
     return lqr(A, input_matrix(B, inputs), Q, R)
 
 
-def lqe(A: Any, G: Any, C: Any, QN: Any, RN: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def lqe(
+    A: ArrayLike, G: ArrayLike, C: ArrayLike, QN: ArrayLike, RN: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""``control.lqe(A, G, C, QN, RN)`` for a batch of systems: the Kalman filter ``(L, P, E)``.
 
     For :math:`\dot x = Ax + Bu + Gw`, :math:`y = Cx + v` with white noises of
@@ -308,7 +319,7 @@ def lqe(A: Any, G: Any, C: Any, QN: Any, RN: Any) -> tuple[np.ndarray, np.ndarra
 
 
 def closed_loop_eigenvalues(
-    p: BenchmarkParameters, speeds: Any, K: np.ndarray, inputs: str | Sequence[str] = "T_delta"
+    p: BenchmarkParameters, speeds: ArrayLike, K: np.ndarray, inputs: str | Sequence[str] = "T_delta"
 ) -> np.ndarray:
     """Eigenvalues [1/s] of ``A(v) - B K`` at each speed, sorted by real part.
 
@@ -449,7 +460,7 @@ def input_margins(
     for i in np.ndindex(*batch):
         Ai, Bi, Ki = (np.broadcast_to(X, batch + X.shape[-2:])[i] for X in (A, B, K))
         loop = control.ss(Ai, Bi, Ki, 0)
-        if L is not None:
+        if L is not None and C is not None:  # C is an array wherever L is (checked above)
             Ci, Li = (np.broadcast_to(X, batch + X.shape[-2:])[i] for X in (C, L))
             plant = control.ss(Ai, Bi, Ci, 0)
             controller = control.ss(Ai - Bi @ Ki - Li @ Ci, Li, Ki, 0)

@@ -56,9 +56,10 @@ from __future__ import annotations
 import math
 import numbers
 import os
+import types
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 from .parameters import BICYCLEPARAMETERS_KEYS, BenchmarkParameters
 
@@ -125,7 +126,7 @@ _YAML_METADATA = ("parameterization", "parameters", "rider", "description")
 _BENCHMARK_PARAMETERIZATIONS = ("benchmark", "meijaard2007")
 
 
-def from_bicycleparameters(source: Any, triangle_tolerance: float = 0.0) -> BenchmarkParameters:
+def from_bicycleparameters(source: object, triangle_tolerance: float = 0.0) -> BenchmarkParameters:
     """A bicycle of BicycleParameters as :class:`~bikelib.parameters.BenchmarkParameters`.
 
     Parameters
@@ -187,7 +188,7 @@ def from_bicycleparameters(source: Any, triangle_tolerance: float = 0.0) -> Benc
         raise type(err)(f"{origin}: {err}") from err
 
 
-def bicycleparameters_speed(source: Any) -> float | None:
+def bicycleparameters_speed(source: object) -> float | None:
     """The speed ``v`` [m/s] that a BicycleParameters set carries, or ``None``.
 
     BicycleParameters stores a speed with the parameters; bikelib takes the
@@ -281,7 +282,7 @@ def to_bicycleparameters_yaml(
 # -- reading ----------------------------------------------------------------------
 
 
-def _to_parameters(values: Mapping[str, Any], triangle_tolerance: float) -> BenchmarkParameters:
+def _to_parameters(values: Mapping[str, object], triangle_tolerance: float) -> BenchmarkParameters:
     """The 26 parameters of ``values``, once its BicycleParameters keys are checked."""
     foreign = {k: values[k] for k in BICYCLEPARAMETERS_KEYS if k in values}
     rest = {k: v for k, v in values.items() if k not in foreign}
@@ -301,7 +302,7 @@ def _to_parameters(values: Mapping[str, Any], triangle_tolerance: float) -> Benc
     return p
 
 
-def _real(name: str, value: Any, unit: str) -> float:
+def _real(name: str, value: object, unit: str) -> float:
     """The nominal value of ``value`` as a float, refused unless it is a finite real number."""
     nominal = getattr(value, "nominal_value", value)
     if isinstance(nominal, bool) or not isinstance(nominal, numbers.Real):
@@ -311,7 +312,7 @@ def _real(name: str, value: Any, unit: str) -> float:
     return float(nominal)
 
 
-def _read(source: Any) -> tuple[dict[str, Any], str | None]:
+def _read(source: object) -> tuple[Mapping[str, object], str | None]:
     """The key-value pairs of ``source`` and, for a file, its name for the messages."""
     if isinstance(source, (str, os.PathLike)):
         path = Path(source)
@@ -336,7 +337,7 @@ def _read(source: Any) -> tuple[dict[str, Any], str | None]:
     )
 
 
-def _parameter_set(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
+def _parameter_set(mapping: Mapping[str, object], where: str) -> dict[str, object]:
     """The flat parameter dict inside ``mapping``: itself, its ``values`` or its ``Benchmark`` set."""
     for key in ("values", "Benchmark"):
         inner = mapping.get(key)
@@ -350,7 +351,7 @@ def _parameter_set(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
     return dict(mapping)
 
 
-def _import_yaml() -> Any:
+def _import_yaml() -> types.ModuleType:
     """PyYAML, imported only when a YAML file is read or written."""
     try:
         import yaml
@@ -362,7 +363,7 @@ def _import_yaml() -> Any:
     return yaml
 
 
-def _read_yaml(path: Path) -> dict[str, Any]:
+def _read_yaml(path: Path) -> dict[str, object]:
     """A YAML set: flat, or parameters under ``values:`` beside metadata."""
     yaml = _import_yaml()
     try:
@@ -394,7 +395,7 @@ def _read_yaml(path: Path) -> dict[str, Any]:
     return {str(k): _yaml_number(v) for k, v in data.items()}
 
 
-def _yaml_number(value: Any) -> Any:
+def _yaml_number(value: object) -> object:
     """``value``, or the float a YAML 1.1 string like ``'1e-3'`` spells."""
     if isinstance(value, str):
         try:

@@ -32,7 +32,6 @@ import functools
 import json
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import sympy as sm
 from sympy.printing.jscode import JavascriptCodePrinter
@@ -347,7 +346,7 @@ _TEMPLATE = """\
 """
 
 
-def site_constants() -> dict[str, Any]:
+def site_constants() -> dict[str, float | dict[str, float] | dict[str, str] | list[list[float]]]:
     """Data of the library that the site's explorer shows: the benchmark, the thesis' masses, colours.
 
     Returns
@@ -379,7 +378,7 @@ def site_constants() -> dict[str, Any]:
     }
 
 
-def javascript_model(constants: Mapping[str, Any] | None = None) -> str:
+def javascript_model(constants: Mapping[str, object] | None = None) -> str:
     """The script that defines ``window.bikelibModel``, printed from the SymPy expressions.
 
     ``bikelibModel.quantities(p)``, ``.matrices(p)`` (``{M, C1, K0, K2}``),
@@ -387,7 +386,8 @@ def javascript_model(constants: Mapping[str, Any] | None = None) -> str:
     of three coefficients) evaluate :func:`javascript_assignments`; ``p`` is
     an object with the 26 parameters by name (unchecked: the hand-written
     ``bikelib.js`` validates them first). ``bikelibModel.constants`` holds
-    ``constants`` as JSON (default :func:`site_constants`).
+    ``constants``, a mapping of values that ``json.dumps`` can write, as
+    JSON (default :func:`site_constants`).
 
     Examples
     --------

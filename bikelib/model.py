@@ -16,8 +16,9 @@ symbols (see ``bikelib.symbolic``).
 
 from __future__ import annotations
 
+import types
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -25,7 +26,14 @@ from numpy.typing import ArrayLike
 from .parameters import BenchmarkParameters, ParameterBatch, check_bicycle
 from .validation import as_speeds, check_model_range
 
+if TYPE_CHECKING:  # for the hints only: the numeric model imports neither at run time
+    import control
+    import sympy
+
 __all__ = [
+    "Value",
+    "ParameterSource",
+    "Override",
     "spin_per_radius",
     "intermediate_quantities",
     "matrix_entries",
@@ -85,7 +93,18 @@ QUANTITY_NAMES = (
 )
 
 
-def spin_per_radius(inertia: Any, radius: Any) -> Any:
+#: A value of the model's formulas, which is a float, an array (for a batch of
+#: bicycles) or, with SymPy's ``sin`` and ``cos``, a SymPy expression.
+Value: TypeAlias = "float | np.ndarray | sympy.Expr"
+#: Where the formulas read the 26 parameters from (as attributes), which is a
+#: bicycle, a batch or a namespace of SymPy symbols (:func:`bikelib.symbolic.parameter_symbols`).
+ParameterSource: TypeAlias = "BenchmarkParameters | ParameterBatch | types.SimpleNamespace"
+#: A replacement formula ``f(p, q)`` of one intermediate quantity, where ``q``
+#: holds the quantities computed before it (see :func:`intermediate_quantities`).
+Override: TypeAlias = "Callable[[ParameterSource, dict[str, Value]], Value]"
+
+
+def spin_per_radius(inertia: Value, radius: Value) -> Value:
     r"""A wheel's spin inertia over its radius, :math:`I_{yy}/r` [kg m], also for a skate.
 
     Times the forward speed it is the wheel's spin angular momentum. A skate
@@ -111,12 +130,12 @@ def spin_per_radius(inertia: Any, radius: Any) -> Any:
 
 
 def intermediate_quantities(
-    p: Any,
-    sin: Callable[[Any], Any] = np.sin,
-    cos: Callable[[Any], Any] = np.cos,
+    p: ParameterSource,
+    sin: Callable[[Value], Value] = np.sin,
+    cos: Callable[[Value], Value] = np.cos,
     *,
-    overrides: Mapping[str, Callable[[Any, dict[str, Any]], Any]] | None = None,
-) -> dict[str, Any]:
+    overrides: Mapping[str, Override] | None = None,
+) -> dict[str, Value]:
     r"""The intermediate quantities of the benchmark's Appendix A.
 
     Totals of the whole bicycle (T), of the front assembly (A = H + F), the
@@ -128,13 +147,16 @@ def intermediate_quantities(
     Parameters
     ----------
     p
-        Anything with the 26 parameter attributes: a
-        :class:`~bikelib.parameters.BenchmarkParameters` (floats), a namespace
-        of NumPy arrays (evaluated element-wise with broadcasting) or of SymPy
-        symbols.
+        The 26 parameters as attributes: a
+        :class:`~bikelib.parameters.BenchmarkParameters` (floats), a
+        :class:`~bikelib.parameters.ParameterBatch` or a
+        :class:`types.SimpleNamespace` of NumPy arrays (evaluated element-wise
+        with broadcasting), or a namespace of SymPy symbols
+        (:func:`bikelib.symbolic.parameter_symbols`).
     sin, cos
         The sine and cosine to use: ``numpy.sin`` for numbers and arrays,
-        ``sympy.sin`` for symbols.
+        ``sympy.sin`` for symbols. The values of the formulas are floats,
+        arrays or SymPy expressions accordingly.
     overrides
         Keyword only, for studying *other* formulas (such as a misprint, see
         :mod:`bikelib.thesis`): ``{name: f}`` replaces quantity ``name`` by
@@ -174,9 +196,9 @@ def intermediate_quantities(
             f"expected some of {', '.join(QUANTITY_NAMES)}"
         )
     replace = dict(overrides or {})
-    q: dict[str, Any] = {}
+    q: dict[str, Value] = {}
 
-    def let(name: str, value: Any) -> Any:
+    def let(name: str, value: Value) -> Value:
         """Record one quantity, or its replacement, in order."""
         q[name] = replace[name](p, dict(q)) if name in replace else value
         return q[name]
@@ -220,12 +242,18 @@ def intermediate_quantities(
 
 
 def matrix_entries(
-    p: Any,
-    sin: Callable[[Any], Any] = np.sin,
-    cos: Callable[[Any], Any] = np.cos,
+    p: ParameterSource,
+    sin: Callable[[Value], Value] = np.sin,
+    cos: Callable[[Value], Value] = np.cos,
     *,
-    overrides: Mapping[str, Callable[[Any, dict[str, Any]], Any]] | None = None,
-) -> dict[str, tuple[tuple[Any, Any], tuple[Any, Any]]]:
+    overrides: Mapping[str, Override] | None = None,
+) -> dict[
+    str,
+    tuple[
+        tuple[Value, Value],
+        tuple[Value, Value],
+    ],
+]:
     r"""Entries of :math:`M, C_1, K_0, K_2` as nested tuples (benchmark App. A).
 
     Same arguments as :func:`intermediate_quantities` (``overrides`` are
@@ -257,13 +285,15 @@ def matrix_entries(
     return {"M": M, "C1": C1, "K0": K0, "K2": K2}
 
 
-def _stack(entries: tuple[tuple[Any, Any], tuple[Any, Any]]) -> np.ndarray:
+def _stack(entries: tuple[tuple[ArrayLike, ArrayLike], tuple[ArrayLike, ArrayLike]]) -> np.ndarray:
     """Stack 2x2 nested entries (scalars or broadcastable arrays) to (..., 2, 2)."""
     flat = np.broadcast_arrays(*(np.asarray(e, dtype=float) for row in entries for e in row))
     return np.stack(flat, axis=-1).reshape(flat[0].shape + (2, 2))
 
 
-def entries_to_matrices(entries: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def entries_to_matrices(
+    entries: Mapping[str, tuple[tuple[ArrayLike, ArrayLike], tuple[ArrayLike, ArrayLike]]],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The matrices ``(M, C1, K0, K2)`` as arrays from the nested entries of :func:`matrix_entries`.
 
     Entries may be scalars or arrays that broadcast together (a batch of
@@ -276,20 +306,21 @@ def entries_to_matrices(entries: Mapping[str, Any]) -> tuple[np.ndarray, np.ndar
     >>> M.shape, float(K2[0, 0])
     ((2, 2), 0.0)
     """
-    return tuple(_stack(entries[k]) for k in ("M", "C1", "K0", "K2"))
+    return _stack(entries["M"]), _stack(entries["C1"]), _stack(entries["K0"]), _stack(entries["K2"])
 
 
 def canonical_matrices(
-    p: Any,
+    p: BenchmarkParameters | ParameterBatch,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The canonical matrices ``(M, C1, K0, K2)`` of the benchmark bicycle model.
 
     Parameters
     ----------
     p
-        A :class:`~bikelib.parameters.BenchmarkParameters`, or any object
-        whose 26 parameter attributes are NumPy arrays that broadcast together
-        (then every matrix has shape ``broadcast_shape + (2, 2)``).
+        A :class:`~bikelib.parameters.BenchmarkParameters`, or a
+        :class:`~bikelib.parameters.ParameterBatch` (then every matrix has
+        shape ``batch.shape + (2, 2)``); anything else is refused with a
+        :class:`TypeError` (:func:`~bikelib.parameters.check_bicycle`).
 
     Returns
     -------
@@ -321,7 +352,9 @@ def canonical_matrices(
     return _canonical_matrices(p)
 
 
-def _canonical_matrices(p: Any, name: str = "p") -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _canonical_matrices(
+    p: BenchmarkParameters | ParameterBatch, name: str = "p"
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`canonical_matrices`, naming the bicycle ``name`` in a refusal."""
     check_bicycle(p, name)
     try:
@@ -346,7 +379,7 @@ def _canonical_matrices(p: Any, name: str = "p") -> tuple[np.ndarray, np.ndarray
     return M, C1, K0, K2
 
 
-def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarray]:
+def state_matrices(p: BenchmarkParameters | ParameterBatch, v: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     r"""First-order form :math:`\dot x = A x + B u`, batched over speed.
 
     The state is ``x = [phi, delta, phi_dot, delta_dot]`` [rad, rad, rad/s,
@@ -360,7 +393,7 @@ def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarr
     Parameters
     ----------
     p
-        The bicycle.
+        The bicycle, or a batch of bicycles.
     v
         Forward speed [m/s], a scalar or a 1-D array of ``n`` speeds.
 
@@ -391,7 +424,9 @@ def state_matrices(p: BenchmarkParameters, v: Any) -> tuple[np.ndarray, np.ndarr
     return A, B
 
 
-def speed_matrices(p: Any, v: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def speed_matrices(
+    p: BenchmarkParameters | ParameterBatch, v: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""``(M, C, K)`` with :math:`C = vC_1` and :math:`K = gK_0 + v^2K_2` at speed ``v``.
 
     The second-order form :math:`M\ddot q + C\dot q + Kq = f` at a given
@@ -428,7 +463,7 @@ def speed_matrices(p: Any, v: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return M, vv * C1, g * K0 + vv**2 * K2
 
 
-def first_order_form(M: Any, C: Any, K: Any) -> tuple[np.ndarray, np.ndarray]:
+def first_order_form(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     r"""First-order form of :math:`M\ddot q + C\dot q + K q = f` for 2x2 matrices.
 
     .. math::
@@ -485,7 +520,7 @@ def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
     return np.take_along_axis(ev, order, axis=-1)
 
 
-def state_space(p: BenchmarkParameters, v: float) -> Any:
+def state_space(p: BenchmarkParameters, v: float) -> control.StateSpace:
     """A :class:`control.StateSpace` of the bicycle at one speed.
 
     States ``phi, delta, phi_dot, delta_dot``, inputs ``T_phi, T_delta`` and
@@ -517,7 +552,7 @@ def state_space(p: BenchmarkParameters, v: float) -> Any:
     )
 
 
-def eigenvalues(p: BenchmarkParameters, speeds: Any) -> np.ndarray:
+def eigenvalues(p: BenchmarkParameters, speeds: ArrayLike) -> np.ndarray:
     """Eigenvalues of the uncontrolled bicycle against speed, in one batched call.
 
     Parameters
@@ -599,8 +634,16 @@ def _mixdet(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     )
 
 
-def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
+def characteristic_polynomial(p: BenchmarkParameters | ParameterBatch, name: str = "p") -> np.ndarray:
     r"""Coefficients of :math:`\det(M s^2 + v C_1 s + g K_0 + v^2 K_2)` in s and v.
+
+    Parameters
+    ----------
+    p
+        A bicycle, or a batch of bicycles of shape ``S``.
+    name
+        The argument's name in error messages (a bicycle whose coefficients
+        overflow the floating-point range is refused).
 
     Returns
     -------
@@ -619,11 +662,6 @@ def characteristic_polynomial(p: BenchmarkParameters) -> np.ndarray:
     >>> bool(a[4, 0] > 0), float(a[4, 1])
     (True, 0.0)
     """
-    return _characteristic_polynomial(p)
-
-
-def _characteristic_polynomial(p: BenchmarkParameters | ParameterBatch, name: str = "p") -> np.ndarray:
-    """:func:`characteristic_polynomial`, refusing (as ``name``) a bicycle whose coefficients overflow."""
     M, C1, K0, K2 = _canonical_matrices(p, name)
     with np.errstate(over="ignore", invalid="ignore"):  # refused below, by name
         a = polynomial_of_matrices(M, C1, K0, K2, p.g)
@@ -639,7 +677,9 @@ def _characteristic_polynomial(p: BenchmarkParameters | ParameterBatch, name: st
     return a
 
 
-def polynomial_of_matrices(M: Any, C1: Any, K0: Any, K2: Any, g: Any) -> np.ndarray:
+def polynomial_of_matrices(
+    M: ArrayLike, C1: ArrayLike, K0: ArrayLike, K2: ArrayLike, g: float | np.ndarray
+) -> np.ndarray:
     r"""Coefficients of :math:`\det(M s^2 + v C_1 s + g K_0 + v^2 K_2)` for given matrices.
 
     :func:`characteristic_polynomial` is this for the benchmark's matrices of

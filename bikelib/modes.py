@@ -17,7 +17,7 @@ The self-stable speed range itself is :mod:`bikelib.stable_speeds`.
 from __future__ import annotations
 
 import itertools
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -31,7 +31,7 @@ from .model import (
     state_matrices,
 )
 from .parameters import BenchmarkParameters
-from .stable_speeds import _hopf_speeds, _normalised, stable_speed_range
+from .stable_speeds import hopf_speeds, normalised_polynomial, stable_speed_range
 from .validation import MAX_SPEED, _short, as_real_array, as_speeds
 
 __all__ = [
@@ -80,7 +80,7 @@ def _compose_prefix(steps: np.ndarray) -> np.ndarray:
     return out
 
 
-def track_modes(p: Any, speeds: Any) -> TrackedModes:
+def track_modes(p: BenchmarkParameters, speeds: ArrayLike) -> TrackedModes:
     """The four eigenvalues against speed, each followed continuously and named.
 
     Between consecutive speeds the eigenvalues are matched by the permutation
@@ -266,7 +266,7 @@ def characteristic_speeds(p: BenchmarkParameters) -> CharacteristicSpeeds:
     """
     # scaled by a power of two (exactly: the same roots) so that the discriminant, of degree 6
     # in the coefficients, cannot overflow
-    a = _normalised(characteristic_polynomial(p))
+    a = normalised_polynomial(characteristic_polynomial(p))
     disc = _discriminant_in_v(a)
     roots = np.polynomial.polynomial.polyroots(np.trim_zeros(disc, "b"))
     real_roots = (np.abs(roots.imag) < 1e-6 * (1 + np.abs(roots))) & (roots.real > 0)
@@ -288,7 +288,7 @@ def characteristic_speeds(p: BenchmarkParameters) -> CharacteristicSpeeds:
     rng = stable_speed_range(p)
     v_weave, v_capsize = (rng.v_weave, rng.v_capsize) if rng is not None else (np.nan, np.nan)
     omega = np.nan
-    if np.isfinite(v_weave) and np.any(_hopf_speeds(a) == v_weave):  # the weave pair is on the axis
+    if np.isfinite(v_weave) and np.any(hopf_speeds(a) == v_weave):  # the weave pair is on the axis
         a1 = a[1, 1] * v_weave + a[1, 3] * v_weave**3
         a3 = a[3, 1] * v_weave
         if a1 / a3 > 0:
@@ -322,7 +322,7 @@ class ModeShapes(NamedTuple):
         return np.degrees(np.angle(self.steer_roll_ratio))
 
 
-def mode_shapes(p: BenchmarkParameters, speeds: Any) -> ModeShapes:
+def mode_shapes(p: BenchmarkParameters, speeds: ArrayLike) -> ModeShapes:
     r"""Eigenvectors of weave, capsize and caster against speed, in closed form.
 
     For an eigenvalue s the amplitudes solve

@@ -49,11 +49,12 @@ import functools
 import time
 import warnings
 from collections.abc import Callable, Sequence
-from typing import Any, NamedTuple
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 import sympy as sm
 import sympy.physics.mechanics as me
+from numpy.typing import ArrayLike
 
 from .model import STATE_NAMES as LINEAR_STATE_NAMES
 from .parameters import PARAMETER_NAMES, BenchmarkParameters, ParameterBatch
@@ -97,6 +98,11 @@ _INDEPENDENT = tuple(SPEED_NAMES.index(n) for n in STATE_NAMES[_N_Q:])  # (1, 3,
 _DEPENDENT = tuple(k for k in range(len(SPEED_NAMES)) if k not in _INDEPENDENT)  # yaw, pitch, thetaF
 #: Where the linear model's states (:data:`bikelib.model.STATE_NAMES`) are in the state.
 _LINEAR = [STATE[n] for n in LINEAR_STATE_NAMES]
+#: A SymPy expression or matrix (``me.msubs`` keeps the kind).
+_Symbolic = TypeVar("_Symbolic", sm.Expr, sm.Matrix)
+#: What a lambdified function of :class:`NumericWhipple` returns: the flattened
+#: entries, each a number (a constant entry) or an array of the broadcast arguments.
+_Entries = list[float | complex | np.ndarray]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -236,7 +242,7 @@ def derive() -> NonlinearWhipple:
     us = sm.symbols(" ".join(SPEED_NAMES), real=True)
     plain = dict(zip(qf, qs[2:])) | dict(zip(uf, us))
 
-    def clean(expr: Any) -> Any:
+    def clean(expr: _Symbolic) -> _Symbolic:
         return me.msubs(me.msubs(expr, qdot_to_u), plain)
 
     model = NonlinearWhipple(
@@ -293,15 +299,15 @@ def upright_mass_matrix() -> sm.Matrix:
 class NumericWhipple:
     """Lambdified pieces of :class:`NonlinearWhipple` (see :func:`numeric_model`)."""
 
-    mass_matrix: Callable[..., Any]
-    forcing: Callable[..., Any]
-    constraint: Callable[..., Any]
-    constraint_rate: Callable[..., Any]
-    holonomic: Callable[..., Any]
-    holonomic_dpitch: Callable[..., Any]
-    contact_rates: Callable[..., Any]
-    speed: Callable[..., Any]
-    potential: Callable[..., Any]
+    mass_matrix: Callable[..., _Entries]
+    forcing: Callable[..., _Entries]
+    constraint: Callable[..., _Entries]
+    constraint_rate: Callable[..., _Entries]
+    holonomic: Callable[..., _Entries]
+    holonomic_dpitch: Callable[..., _Entries]
+    contact_rates: Callable[..., _Entries]
+    speed: Callable[..., _Entries]
+    potential: Callable[..., _Entries]
     seconds: float
 
 
@@ -326,7 +332,7 @@ def numeric_model() -> NumericWhipple:
     start = time.perf_counter()
     args = [list(model.q), list(model.u), list(model.T), list(model.params)]
 
-    def fun(exprs: Any) -> Callable[..., Any]:
+    def fun(exprs: sm.Matrix | sm.Expr | list[sm.Expr]) -> Callable[..., _Entries]:
         flat = list(sm.Matrix(exprs)) if not isinstance(exprs, sm.Expr) else [exprs]
         return sm.lambdify(args, flat, modules="numpy", cse=True)
 
@@ -399,7 +405,7 @@ def _one_bicycle(p: object) -> np.ndarray:
     return _param_values(p)
 
 
-def _stack(values: Sequence[Any], shape: tuple[int, ...]) -> np.ndarray:
+def _stack(values: Sequence[float | complex | np.ndarray], shape: tuple[int, ...]) -> np.ndarray:
     """Entries (scalars or arrays) broadcast to ``shape`` and stacked last."""
     if not shape:  # one state: the entries are scalars
         return np.array(values)
@@ -410,7 +416,7 @@ def _stack(values: Sequence[Any], shape: tuple[int, ...]) -> np.ndarray:
 
 
 def _dependent_speeds(
-    num: NumericWhipple, q: Any, ui: Any, pv: Any, shape: tuple
+    num: NumericWhipple, q: list[np.ndarray], ui: np.ndarray, pv: np.ndarray, shape: tuple[int, ...]
 ) -> tuple[np.ndarray, np.ndarray]:
     """All six speeds, shape ``shape + (6,)``, from the three independent ones ``(..., 3)``.
 
@@ -437,9 +443,9 @@ class _Speeds(NamedTuple):
 
     num: NumericWhipple
     shape: tuple[int, ...]
-    q: list[Any]  # the 8 coordinates
+    q: list[np.ndarray]  # the 8 coordinates
     u: np.ndarray  # the 6 speeds, shape + (6,)
-    ul: list[Any]  # the same as a list of 6 arrays, for the lambdified functions
+    ul: list[np.ndarray]  # the same as a list of 6 arrays, for the lambdified functions
     A: np.ndarray  # the constraint matrix, shape + (3, 6)
 
 
@@ -461,7 +467,7 @@ def _entries(a: np.ndarray) -> list[np.ndarray]:
     return list(np.moveaxis(a, -1, 0))
 
 
-def _numbers(value: Any, name: str) -> np.ndarray:
+def _numbers(value: ArrayLike, name: str) -> np.ndarray:
     """``value`` as a finite float (or complex, for complex steps) array, or an error naming ``name``."""
     try:
         arr = np.asarray(value)
@@ -478,7 +484,7 @@ def _numbers(value: Any, name: str) -> np.ndarray:
     return arr
 
 
-def _check_state(x: Any) -> np.ndarray:
+def _check_state(x: ArrayLike) -> np.ndarray:
     """States ``(..., 11)``: finite numbers, the roll inside (-pi/2, pi/2)."""
     arr = _numbers(x, "x")
     if arr.shape[-1:] != (_N_STATES,):
@@ -508,7 +514,7 @@ def _constraint_determinant(pv: np.ndarray, x: np.ndarray) -> float:
     return float(np.linalg.det(A[:, list(_DEPENDENT)]))
 
 
-def _check_torques(torques: Any) -> np.ndarray:
+def _check_torques(torques: ArrayLike) -> np.ndarray:
     T = _numbers(torques, "torques")
     if T.shape[-1:] != (2,):
         raise ValueError(f"torques has shape {T.shape}: must be (2,) or (..., 2) [N m]")
@@ -525,7 +531,9 @@ def _finite(values: np.ndarray, what: str) -> np.ndarray:
 
 
 def state_derivative(
-    p: BenchmarkParameters | Sequence[BenchmarkParameters], x: Any, torques: Any = (0.0, 0.0)
+    p: BenchmarkParameters | ParameterBatch | Sequence[BenchmarkParameters],
+    x: ArrayLike,
+    torques: ArrayLike = (0.0, 0.0),
 ) -> np.ndarray:
     r"""The nonlinear equations of motion :math:`\dot x = f(x, T)`, batched.
 
@@ -605,7 +613,7 @@ def _state_derivative(pv: np.ndarray, x: np.ndarray, T: np.ndarray) -> np.ndarra
     return np.concatenate([rates, u, udot[..., list(_INDEPENDENT)]], axis=-1)
 
 
-def pitch_angle(p: BenchmarkParameters, roll: Any = 0.0, steer: Any = 0.0) -> np.ndarray:
+def pitch_angle(p: BenchmarkParameters, roll: ArrayLike = 0.0, steer: ArrayLike = 0.0) -> np.ndarray:
     """The rear frame's pitch that keeps the front wheel on the ground [rad].
 
     Solves the holonomic constraint (front contact height zero) by Newton's
@@ -664,11 +672,11 @@ def _solve_pitch(pv: np.ndarray, phi: np.ndarray, delta: np.ndarray) -> np.ndarr
 
     num = numeric_model()
 
-    def height(theta: Any, k: Any = slice(None)) -> Any:
+    def height(theta: ArrayLike, k: int | np.integer | slice = slice(None)) -> np.ndarray:
         q = [0.0, 0.0, 0.0, phi[k], theta, 0.0, delta[k], 0.0]
         return np.asarray(num.holonomic(q, [0.0] * 6, [0.0, 0.0], pv)[0], dtype=float)
 
-    def slope(theta: Any) -> Any:
+    def slope(theta: ArrayLike) -> float | complex | np.ndarray:
         q = [0.0, 0.0, 0.0, phi, theta, 0.0, delta, 0.0]
         return num.holonomic_dpitch(q, [0.0] * 6, [0.0, 0.0], pv)[0]
 
@@ -708,7 +716,7 @@ def _solve_pitch(pv: np.ndarray, phi: np.ndarray, delta: np.ndarray) -> np.ndarr
     return theta
 
 
-def forward_speed(p: BenchmarkParameters, x: Any) -> np.ndarray:
+def forward_speed(p: BenchmarkParameters, x: ArrayLike) -> np.ndarray:
     """Forward speed of the rear contact point [m/s] in states ``x`` (..., 11).
 
     Examples
@@ -726,7 +734,7 @@ def forward_speed(p: BenchmarkParameters, x: Any) -> np.ndarray:
     return _finite(speed, "x: the forward speeds")
 
 
-def energy(p: BenchmarkParameters, x: Any) -> np.ndarray:
+def energy(p: BenchmarkParameters, x: ArrayLike) -> np.ndarray:
     r"""Total mechanical energy [J] in states ``x`` (..., 11): kinetic plus gravity.
 
     The kinetic energy is :math:`\tfrac12 u^T M_u u` with the dependent
@@ -804,7 +812,7 @@ _STEP = 1e-30
 
 
 def linearised_matrices(
-    p: BenchmarkParameters | Sequence[BenchmarkParameters],
+    p: BenchmarkParameters | ParameterBatch | Sequence[BenchmarkParameters],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     r"""``(M, C1, K0, K2)`` of the nonlinear model, linearised about upright running.
 
@@ -869,10 +877,10 @@ def linearised_matrices(
     K0 = -M @ J[:, 0, :, 0:2] / pv[g_index][:, None, None]
     K2 = -M @ J[:, 1, :, 0:2]
     C1 = -M @ J[:, 1, :, 2:4]
-    mats = (M, C1, K0, K2)
     if single:
-        return tuple(a[0] for a in mats)
-    return tuple(a.reshape(batch + (2, 2)) for a in mats)
+        return M[0], C1[0], K0[0], K2[0]
+    shape = batch + (2, 2)
+    return M.reshape(shape), C1.reshape(shape), K0.reshape(shape), K2.reshape(shape)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -932,13 +940,13 @@ MAX_STEPS = 20_000
 def simulate(
     p: BenchmarkParameters,
     v: float,
-    t: Any,
+    t: ArrayLike,
     *,
     roll: float = 0.0,
     steer: float = 0.0,
     roll_rate: float = 0.0,
     steer_rate: float = 0.0,
-    torques: Callable[[float, np.ndarray], Any] | None = None,
+    torques: Callable[[float, np.ndarray], ArrayLike] | None = None,
     fall_angle: float = np.pi / 3,
     rtol: float = 1e-10,
     atol: float = 1e-12,
@@ -1059,7 +1067,8 @@ def simulate(
             shown += f", torques(t, x) = {T.tolist()!r}"
         return f"at t = {float(time_):.6g} s ({shown})"
 
-    last: list[Any] = [0.0, x0, zero]  # the last time, state and torques evaluated
+    # the last time, state and torques evaluated
+    last: list[tuple[float, np.ndarray, np.ndarray]] = [(0.0, x0, zero)]
     steps = [0, 0]  # accepted steps (calls of the event functions), evaluations of the equations
 
     def too_long(time_: float) -> ValueError:
@@ -1074,7 +1083,7 @@ def simulate(
         if steps[1] > 20 * max_steps:  # rejected steps count too (a DOP853 step takes 12 to 15)
             raise too_long(time_)
         T = torque(time_, x)
-        last[:] = time_, x, T
+        last[0] = time_, x, T
         if np.all(np.isfinite(x)):
             xd = _state_derivative(pv, x, T)
             if np.all(np.isfinite(xd)):
@@ -1095,7 +1104,7 @@ def simulate(
         if not np.all(rates <= max_rate):
             name = STATE_NAMES[_N_Q + int(np.argmax(rates))]
             raise ValueError(
-                f"the motion leaves the range of the model {where(time_, x, last[2])}: the rate {name} = "
+                f"the motion leaves the range of the model {where(time_, x, last[0][2])}: the rate {name} = "
                 f"{x[STATE[name]]:.6g} rad/s exceeds 2 MAX_SPEED / min(rR, rF) = {max_rate:.6g} rad/s (points "
                 f"of the bicycle faster than about {2 * MAX_SPEED:g} m/s); the torques or the initial rates are "
                 "too large"
@@ -1138,7 +1147,7 @@ def simulate(
     if sol.status < 0:
         raise ValueError(
             f"rtol = {rtol!r}, atol = {atol!r}: the integrator cannot meet these tolerances "
-            f"{where(*last)} ({sol.message}); the motion is too violent for them (torques or rates "
+            f"{where(*last[0])} ({sol.message}); the motion is too violent for them (torques or rates "
             "too large), or they are too tight"
         )
     x = sol.y.T  # time along the first axis

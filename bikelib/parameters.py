@@ -12,7 +12,7 @@ import dataclasses
 import difflib
 import math
 import numbers
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -58,7 +58,11 @@ BODY_NAMES = {
 
 
 def _param(unit: str, symbol: str, description: str) -> Any:
-    """A dataclass field carrying the unit, LaTeX symbol and description."""
+    """A dataclass field carrying the unit, LaTeX symbol and description.
+
+    Typed ``Any`` like :func:`dataclasses.field` itself: in the class body the
+    field stands for the value of its annotation.
+    """
     return dataclasses.field(metadata={"unit": unit, "symbol": symbol, "description": description})
 
 
@@ -218,7 +222,8 @@ class BenchmarkParameters:
         """
         if body not in BODY_NAMES:
             raise ValueError(f"body = {body!r}: must be one of {list(BODY_NAMES)}")
-        return tuple(float(m) for m in principal_moments(self.to_dict(), body))
+        small, middle, large = principal_moments(self.to_dict(), body)
+        return float(small), float(middle), float(large)
 
     def vary(self, **values: ArrayLike) -> ParameterBatch:
         """A batch of bicycles: this one with some parameters replaced by arrays.
@@ -272,7 +277,9 @@ class BenchmarkParameters:
 
     # -- conversion -------------------------------------------------------------
     @classmethod
-    def from_dict(cls, values: Mapping[str, Any], *, triangle_tolerance: float = 0.0) -> BenchmarkParameters:
+    def from_dict(
+        cls, values: Mapping[str, object], *, triangle_tolerance: float = 0.0
+    ) -> BenchmarkParameters:
         """Build from a plain dict keyed by the 26 parameter names.
 
         Values may be numbers or objects with a ``nominal_value`` (the
@@ -361,7 +368,7 @@ class BenchmarkParameters:
         )
 
 
-def _unknown_names(keys: Iterable[Any]) -> str:
+def _unknown_names(keys: Iterable[object]) -> str:
     """``"unknown parameter(s) 'x' (did you mean 'X'?), ..."``, or ``""`` if all are known."""
     lower = {n.lower(): n for n in PARAMETER_NAMES}
     described = []
@@ -381,12 +388,15 @@ _FIELDS = {f.name: f for f in dataclasses.fields(BenchmarkParameters) if f.name 
 PARAMETER_NAMES: tuple[str, ...] = tuple(_FIELDS)
 
 
-def _inertia_components(values: Mapping[str, Any], body: str) -> tuple[Any, Any, Any, Any]:
-    """(Ixx, Iyy, Izz, Ixz) of one body; wheels are axisymmetric (Izz = Ixx, Ixz = 0)."""
+def _inertia_components(
+    values: Mapping[str, ArrayLike], body: str
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(Ixx, Iyy, Izz, Ixz) of one body as float arrays; wheels are axisymmetric (Izz = Ixx, Ixz = 0)."""
     if body in "RF":
-        ixx = values[f"I{body}xx"]
-        return ixx, values[f"I{body}yy"], ixx, 0.0 * ixx
-    return tuple(values[f"I{body}{k}"] for k in ("xx", "yy", "zz", "xz"))
+        ixx = np.asarray(values[f"I{body}xx"], dtype=float)
+        return ixx, np.asarray(values[f"I{body}yy"], dtype=float), ixx, 0.0 * ixx
+    ixx, iyy, izz, ixz = (np.asarray(values[f"I{body}{k}"], dtype=float) for k in ("xx", "yy", "zz", "xz"))
+    return ixx, iyy, izz, ixz
 
 
 def principal_moments(values: Mapping[str, ArrayLike], body: str) -> np.ndarray:
@@ -404,7 +414,7 @@ def principal_moments(values: Mapping[str, ArrayLike], body: str) -> np.ndarray:
     >>> principal_moments(benchmark().to_dict(), "B").round(6).tolist()
     [2.0, 10.0, 11.0]
     """
-    ixx, iyy, izz, ixz = (np.asarray(x, dtype=float) for x in _inertia_components(values, body))
+    ixx, iyy, izz, ixz = _inertia_components(values, body)
     mean, radius = 0.5 * (ixx + izz), np.hypot(0.5 * (ixx - izz), ixz)
     return np.sort(np.stack(np.broadcast_arrays(mean - radius, iyy, mean + radius), axis=-1), axis=-1)
 
@@ -482,10 +492,15 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
     def where(index: tuple[int, ...]) -> str:
         return f"[{', '.join(map(str, index))}]" if shape else ""
 
-    def at(value: Any, index: tuple[int, ...]) -> float:
+    def at(value: ArrayLike, index: tuple[int, ...]) -> float:
         return float(np.broadcast_to(value, shape)[index])
 
-    def refuse(name: str, mask: np.ndarray, rule: Any, value: np.ndarray | None = None) -> None:
+    def refuse(
+        name: str,
+        mask: np.ndarray,
+        rule: str | Callable[[tuple[int, ...]], str],
+        value: np.ndarray | None = None,
+    ) -> None:
         """Raise for the first bicycle where ``mask`` holds; ``rule(index)`` may depend on it."""
         index = _first_failure(mask, shape)
         if index is None:
@@ -627,6 +642,8 @@ class ParameterBatch:
     """
 
     __slots__ = ("_values", "shape")
+    _values: dict[str, np.ndarray]
+    shape: tuple[int, ...]
 
     def __init__(self, values: Mapping[str, ArrayLike], *, triangle_tolerance: float = 0.0) -> None:
         if not isinstance(values, Mapping):
@@ -659,7 +676,9 @@ class ParameterBatch:
 
     def __repr__(self) -> str:
         varied = (
-            [n for n, a in self._values.items() if np.ptp(a) > 0] if self.shape and min(self.shape) else []
+            [n for n, a in self._values.items() if np.ptp(a) > 0]
+            if self.shape and min(self.shape) > 0
+            else []
         )
         return f"ParameterBatch(shape={self.shape}, varied={varied})"
 

@@ -8,12 +8,18 @@ applied only inside ``with bikelib.plotting.style():``.
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
+from matplotlib.animation import Animation, FuncAnimation
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.typing import ColorType, LegendLocType
+from numpy.typing import ArrayLike
 
 from .geometry import bicycle_geometry
+from .modes import TrackedModes
 from .parameters import BenchmarkParameters
 
 __all__ = [
@@ -100,7 +106,7 @@ def style() -> Iterator[None]:
         yield
 
 
-def _new_axes(ax: Any) -> Any:
+def _new_axes(ax: Axes | None) -> Axes:
     """The given axes, or the axes of a new figure."""
     if ax is not None:
         return ax
@@ -110,7 +116,7 @@ def _new_axes(ax: Any) -> Any:
     return ax
 
 
-def top_view(ax: Any) -> Any:
+def top_view(ax: Axes) -> Axes:
     """Orient axes as a bird's-eye view in the benchmark's axes: x forward, y to the right.
 
     The benchmark's y axis points to the rider's right and z down, so seen
@@ -138,8 +144,13 @@ def top_view(ax: Any) -> Any:
     return ax
 
 
+def _xy(point: np.ndarray) -> tuple[float, float]:
+    """A point ``(2,)`` as the pair of floats that matplotlib's patches and annotations take."""
+    return float(point[0]), float(point[1])
+
+
 def _com_marker(
-    ax: Any, xy: np.ndarray, label: str, color: str, offset: tuple[float, float] = (8, 6)
+    ax: Axes, xy: np.ndarray, label: str, color: str, offset: tuple[float, float] = (8, 6)
 ) -> None:
     """The quartered-disc symbol for a centre of mass, labelled ``offset`` points away."""
     from matplotlib.patches import Wedge
@@ -148,7 +159,7 @@ def _com_marker(
     for k in range(4):
         ax.add_patch(
             Wedge(
-                xy,
+                _xy(xy),
                 r,
                 90 * k,
                 90 * (k + 1),
@@ -160,7 +171,7 @@ def _com_marker(
         )
     ax.annotate(
         label,
-        xy,
+        _xy(xy),
         xytext=offset,
         textcoords="offset points",
         color=color,
@@ -169,7 +180,7 @@ def _com_marker(
     )
 
 
-def draw_bicycle(p: BenchmarkParameters, ax: Any = None, annotate: bool = True) -> Any:
+def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool = True) -> Axes:
     """Draw the bicycle to scale from its parameters (side view).
 
     Wheels, rear frame, front fork along the steer axis (tilted by ``lam``
@@ -195,7 +206,7 @@ def draw_bicycle(p: BenchmarkParameters, ax: Any = None, annotate: bool = True) 
     ax = _new_axes(ax)
     geo = bicycle_geometry(p)
     for hub, r in ((geo["rear_hub"], p.rR), (geo["front_hub"], p.rF)):
-        ax.add_patch(Circle(hub, r, fill=False, lw=2, color="0.25"))
+        ax.add_patch(Circle(_xy(hub), r, fill=False, lw=2, color="0.25"))
         ax.plot(*hub, "o", color="0.25", ms=3)
     # steer axis (dash-dot) from the ground to above the fork
     axis = np.array([geo["axis_ground"], geo["axis_top"]])
@@ -229,10 +240,10 @@ def draw_bicycle(p: BenchmarkParameters, ax: Any = None, annotate: bool = True) 
         )
         ax.text(p.w + p.c + 0.03, y, "$c$", ha="left", va="center")
         ax.plot([geo["axis_ground"][0]] * 2, [0, 0.6 * np.cos(p.lam) + 0.05], ":", color="0.5", lw=1)
-        ax.add_patch(Arc(geo["axis_ground"], 0.8, 0.8, theta1=90, theta2=90 + np.degrees(p.lam), lw=1))
+        ax.add_patch(Arc(_xy(geo["axis_ground"]), 0.8, 0.8, theta1=90, theta2=90 + np.degrees(p.lam), lw=1))
         mid = np.pi / 2 + p.lam / 2  # label between the vertical and the steer axis
         ax.text(
-            *(geo["axis_ground"] + 0.5 * np.array([np.cos(mid), np.sin(mid)])),
+            *_xy(geo["axis_ground"] + 0.5 * np.array([np.cos(mid), np.sin(mid)])),
             r"$\lambda$",
             ha="center",
             va="center",
@@ -251,11 +262,11 @@ def plot_manoeuvre(
     x: np.ndarray,
     u: np.ndarray,
     v: float,
-    axes: Any = None,
+    axes: Sequence[Axes] | np.ndarray | None = None,
     label: str | None = None,
     reference: np.ndarray | None = None,
-    color: Any = None,
-) -> Any:
+    color: ColorType | np.ndarray | None = None,
+) -> np.ndarray:
     """Roll and steer angle, steer torque and a bird's-eye view of a manoeuvre.
 
     Parameters
@@ -328,12 +339,12 @@ def plot_manoeuvre(
 
 
 def plot_eigenvalues_vs_speed(
-    modes: Any,
+    modes: TrackedModes,
     part: str = "real",
-    stable: Any = None,
-    ax: Any = None,
-    legend: Any = "best",
-) -> Any:
+    stable: tuple[float, float] | None = None,
+    ax: Axes | None = None,
+    legend: LegendLocType | None = "best",
+) -> Axes:
     """Real or imaginary parts of the tracked eigenvalues against speed, by mode.
 
     Parameters
@@ -370,7 +381,8 @@ def plot_eigenvalues_vs_speed(
     columns = _PANEL_COLUMNS[part] if part == "real" else (0,)
     for i in columns:
         label = MODE_LABELS[i]
-        ax.plot(modes.speeds, values[:, i], **MODE_STYLES[label], label=None if label in seen else label)
+        line: dict[str, Any] = MODE_STYLES[label]  # keyword arguments of Axes.plot
+        ax.plot(modes.speeds, values[:, i], **line, label=None if label in seen else label)
         seen.add(label)
     if stable is not None and np.isfinite(stable[0]):
         # v_capsize may be inf (stable at every higher speed): shade to the end
@@ -389,9 +401,9 @@ def plot_stability_map(
     values: np.ndarray,
     max_real: np.ndarray,
     ylabel: str,
-    ax: Any = None,
+    ax: Axes | None = None,
     limit: float = 2.0,
-) -> Any:
+) -> Axes:
     """A map of the largest real part over speed times a design parameter.
 
     Blue where self-stable (negative), red where unstable, each half of the
@@ -425,11 +437,11 @@ def plot_stability_map(
 
     # centred at 0, each half on a square-root scale: the small positive real
     # parts of the capsize (a few 0.01 1/s) are a clear red, not near white
-    def forward(x: Any) -> Any:
+    def forward(x: ArrayLike) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         return np.where(x >= 0, np.sqrt(np.abs(x) / limit), -np.sqrt(np.abs(x / low)))
 
-    def inverse(y: Any) -> Any:
+    def inverse(y: ArrayLike) -> np.ndarray:
         y = np.asarray(y, dtype=float)
         return np.where(y >= 0, limit * y**2, low * y**2)
 
@@ -453,7 +465,7 @@ def plot_stability_map(
     return ax
 
 
-def plot_mode_shapes(ratios: dict[str, complex], ax: Any = None) -> Any:
+def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes:
     """Phasors of mode shapes: roll (length 1) and steer ``delta/phi`` per mode.
 
     Phasors of different modes often point almost the same way (at the
@@ -498,12 +510,12 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Any = None) -> Any:
 
     # the roll reference thin and behind: a mode phasor along it (the capsize's
     # is real) is drawn wider on top and stays visible along its whole length
-    roll = {"color": "k", "linestyle": "-"}
+    roll: dict[str, Any] = {"color": "k", "linestyle": "-"}
     phasor(1.0 + 0.0j, roll, 1.2, 2)
     handles = [Line2D([], [], lw=1.2, label=r"roll $\phi$", **roll)]
     tips = [1.0 + 0.0j]
     for k, (name, r) in enumerate(ratios.items()):
-        line = MODE_STYLES.get(name.split(",")[0].strip(), {"color": "0.3", "linestyle": ":"})
+        line: dict[str, Any] = MODE_STYLES.get(name.split(",")[0].strip(), {"color": "0.3", "linestyle": ":"})
         phasor(complex(r), line, 2.5, 3 + k)
         handles.append(Line2D([], [], lw=2.5, label=rf"steer $\delta$, {name}", **line))
         tips.append(complex(r))
@@ -526,7 +538,9 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Any = None) -> Any:
     return ax
 
 
-def draw_pose(p: BenchmarkParameters, phi: float, delta: float, axes: Any) -> Any:
+def draw_pose(
+    p: BenchmarkParameters, phi: float, delta: float, axes: Sequence[Axes] | np.ndarray
+) -> Sequence[Axes] | np.ndarray:
     """The bicycle at roll ``phi`` and steer ``delta`` [rad], seen from behind and from above.
 
     Parameters
@@ -577,11 +591,11 @@ def animate_motion(
     t: np.ndarray,
     phi: np.ndarray,
     delta: np.ndarray,
-    fig: Any = None,
+    fig: Figure | None = None,
     interval_ms: float = 100.0,
     figsize: tuple[float, float] = (7.0, 3.0),
     dpi: float = 100.0,
-) -> Any:
+) -> FuncAnimation:
     """An animation of the bicycle following roll and steer histories (see :func:`draw_pose`).
 
     Every frame is drawn in the book style (:func:`style`). The new figure is
@@ -609,9 +623,6 @@ def animate_motion(
     matplotlib.animation.FuncAnimation
         Embed it with :func:`animation_html` for a page without a kernel.
     """
-    from matplotlib.animation import FuncAnimation
-    from matplotlib.figure import Figure
-
     if not (len(t) == len(phi) == len(delta)):
         raise ValueError(
             f"len(t) = {len(t)}, len(phi) = {len(phi)}, len(delta) = {len(delta)}: must be equal"
@@ -622,7 +633,7 @@ def animate_motion(
         # the two views as wide as their drawings: 1.6 m and w + 1.1 m (draw_pose)
         axes = fig.subplots(1, 2, width_ratios=(1.6, p.w + 1.1))
 
-    def frame(k: int) -> Any:
+    def frame(k: int) -> np.ndarray:
         with style():
             draw_pose(p, float(phi[k]), float(delta[k]), axes)
             fig.suptitle(f"t = {t[k]:.2f} s")
@@ -647,7 +658,7 @@ _CONTROL_SYMBOLS = {
 }
 
 
-def animation_html(anim: Any, **options: Any) -> str:
+def animation_html(anim: Animation, **options: Any) -> str:
     """An animation as self-contained HTML: ``anim.to_jshtml()`` without any web fetch.
 
     Matplotlib's player links an icon font from a CDN; this replaces the link
@@ -682,7 +693,7 @@ def animation_html(anim: Any, **options: Any) -> str:
 
 
 def _angle_mark(
-    ax: Any,
+    ax: Axes,
     centre: np.ndarray,
     radius: float,
     start_deg: float,
@@ -702,10 +713,12 @@ def _angle_mark(
     t = np.radians(np.linspace(start_deg, end_deg, 30))
     pts = centre + radius * np.c_[np.cos(t), np.sin(t)]
     ax.plot(pts[:-1, 0], pts[:-1, 1], color=color, lw=1)
-    ax.add_patch(FancyArrowPatch(pts[-3], pts[-1], arrowstyle="-|>", mutation_scale=10, color=color, lw=1))
+    ax.add_patch(
+        FancyArrowPatch(_xy(pts[-3]), _xy(pts[-1]), arrowstyle="-|>", mutation_scale=10, color=color, lw=1)
+    )
     mid = np.radians(0.5 * (start_deg + end_deg))
     ax.text(
-        *(centre + label_radius * radius * np.array([np.cos(mid), np.sin(mid)])),
+        *_xy(centre + label_radius * radius * np.array([np.cos(mid), np.sin(mid)])),
         label,
         color=color,
         **{"ha": "center", "va": "center", **text},
@@ -713,8 +726,12 @@ def _angle_mark(
 
 
 def draw_coordinates(
-    p: BenchmarkParameters, axes: Any = None, phi: float = 0.25, delta: float = 0.4, psi: float = 0.3
-) -> Any:
+    p: BenchmarkParameters,
+    axes: Sequence[Axes] | np.ndarray | None = None,
+    phi: float = 0.25,
+    delta: float = 0.4,
+    psi: float = 0.3,
+) -> Sequence[Axes] | np.ndarray:
     r"""The coordinates of the Carvallo-Whipple model, in three views.
 
     Side view: the benchmark's axes (x forward, z down, y into the page) at
@@ -741,7 +758,7 @@ def draw_coordinates(
     Returns
     -------
     list of matplotlib.axes.Axes
-        The three axes.
+        The three axes (``axes`` itself if given).
 
     Examples
     --------
@@ -765,7 +782,9 @@ def draw_coordinates(
     arrow = {"arrowstyle": "-|>", "lw": 1.2, "color": "k", "shrinkA": 0, "shrinkB": 0}
     # -- side view: the bicycle, the axes at P, the steer rotation about the axis
     draw_bicycle(p, ax=side, annotate=False)
-    side.get_legend().remove()
+    legend = side.get_legend()
+    if legend is not None:
+        legend.remove()
     side.annotate("", (0.45, 0.0), (0.0, 0.0), arrowprops=arrow)
     side.annotate("", (0.0, -0.35), (0.0, 0.0), arrowprops=arrow)
     side.text(0.47, 0.02, "$x$", va="bottom")
@@ -778,8 +797,8 @@ def draw_coordinates(
     normal = np.array([u[1], -u[0]])
     ring = centre + 0.09 * np.outer(np.cos(ellipse_t), normal) + 0.025 * np.outer(np.sin(ellipse_t), u)
     side.plot(ring[:, 0], ring[:, 1], color="tab:orange", lw=1)
-    side.annotate("", ring[-1], ring[-3], arrowprops={**arrow, "color": "tab:orange"})
-    side.text(*(centre + 0.13 * normal), r"$\delta$", color="tab:orange", va="center")
+    side.annotate("", _xy(ring[-1]), _xy(ring[-3]), arrowprops={**arrow, "color": "tab:orange"})
+    side.text(*_xy(centre + 0.13 * normal), r"$\delta$", color="tab:orange", va="center")
     side.set_xlim(-0.35, p.w + p.c + 0.35)
     side.set_ylim(-0.45, None)
     side.set_xlabel("x, forward [m]")
@@ -791,7 +810,7 @@ def draw_coordinates(
     rear.plot([0, 1.25 * com[0]], [0, 1.25 * com[1]], color="tab:purple", lw=3)
     rear.plot([0, 0], [0, 1.2 * h], ":", color="0.5", lw=1)
     _com_marker(rear, com, "T", "tab:purple")
-    rear.annotate("", com - [0, 0.35], com, arrowprops=arrow)
+    rear.annotate("", _xy(com - [0, 0.35]), _xy(com), arrowprops=arrow)
     rear.text(com[0] + 0.04, com[1] - 0.3, "$m_T g$")
     _angle_mark(
         rear,
@@ -894,9 +913,9 @@ class EigenvalueExplorerFigure:
     (True, True, True)
     """
 
-    def __init__(self, modes: Any, stable: Any, v: float, title: str = "") -> None:
-        from matplotlib.figure import Figure
-
+    def __init__(
+        self, modes: TrackedModes, stable: tuple[float, float] | None, v: float, title: str = ""
+    ) -> None:
         with style():
             # a fixed layout and a fixed legend place: no layout search per redraw;
             # at most 7 in wide, the width of the book's column
@@ -923,7 +942,9 @@ class EigenvalueExplorerFigure:
             self._title = self.figure.suptitle(title)
         self.update(modes, stable, v, title)
 
-    def update(self, modes: Any, stable: Any, v: float, title: str = "") -> None:
+    def update(
+        self, modes: TrackedModes, stable: tuple[float, float] | None, v: float, title: str = ""
+    ) -> None:
         """Show new tracked modes, stable band ``(v_weave, v_capsize)`` or ``None``, speed, title."""
         im = np.abs(modes.eigenvalues.imag)
         re = modes.eigenvalues.real

@@ -22,9 +22,9 @@ name with :data:`PATH_STATE`, e.g. ``x[:, PATH_STATE["y"]]``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.signal import lsim
 
 from .design import bryson_weights, lqr_gains
@@ -71,7 +71,9 @@ MAXIMA = {
 TORQUE_MAX = 10.0
 
 
-def path_matrices(p: BenchmarkParameters, v: Any, lateral: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def path_matrices(
+    p: BenchmarkParameters, v: ArrayLike, lateral: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
     r"""State matrices of the bicycle with heading (and lateral position).
 
     Parameters
@@ -118,7 +120,7 @@ def path_matrices(p: BenchmarkParameters, v: Any, lateral: bool = True) -> tuple
     return A, B
 
 
-def _check_flag(value: Any, name: str) -> bool:
+def _check_flag(value: object, name: str) -> bool:
     """A bool argument (``True``/``False``), or a TypeError naming it."""
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} = {_short(value)}: must be True or False")
@@ -130,7 +132,7 @@ def _n_states(lateral: bool) -> int:
     return len(PATH_STATE_NAMES) if lateral else _Y
 
 
-def smooth_step(t: Any, t_start: float, duration: float) -> np.ndarray:
+def smooth_step(t: ArrayLike, t_start: float, duration: float) -> np.ndarray:
     r"""A step from 0 to 1 with continuous velocity and acceleration (a quintic).
 
     :math:`10\tau^3 - 15\tau^4 + 6\tau^5` with
@@ -154,9 +156,9 @@ def simulate(
     A: np.ndarray,
     B: np.ndarray,
     K: np.ndarray,
-    t: Any,
-    x0: Any = None,
-    reference: Any = None,
+    t: ArrayLike,
+    x0: ArrayLike | None = None,
+    reference: ArrayLike | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     r"""Simulate the closed loop :math:`u = -K(x - r(t))` of a linear model.
 
@@ -228,7 +230,7 @@ def simulate(
 
 def path_lqr(
     p: BenchmarkParameters,
-    v: Any,
+    v: ArrayLike,
     lateral: bool = True,
     maxima: dict[str, float] | None = None,
     torque_max: float = TORQUE_MAX,
@@ -300,11 +302,11 @@ def _failed_systems(message: str, speeds: np.ndarray) -> str:
 def _run(
     p: BenchmarkParameters,
     v: float,
-    K: Any,
+    K: ArrayLike | None,
     t: np.ndarray,
     lateral: bool,
     impulse: float = 0.0,
-    reference: Any = None,
+    reference: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Simulate the path model at speed ``v`` with gains ``K`` (book's LQR if ``None``).
 
@@ -331,7 +333,7 @@ def _run(
     return x, u[:, 0]
 
 
-def _times(t_end: Any, dt: Any) -> np.ndarray:
+def _times(t_end: float, dt: float) -> np.ndarray:
     """The times ``0, dt, ..., t_end`` [s] of a manoeuvre, checked (at most ``MAX_SAMPLES``)."""
     t_end = as_real_scalar(t_end, "t_end", positive=True)
     dt = as_real_scalar(dt, "dt", positive=True)
@@ -351,7 +353,7 @@ def lane_change(
     width: float = 3.0,
     duration: float = 3.0,
     t_end: float = 12.0,
-    K: Any = None,
+    K: ArrayLike | None = None,
     dt: float = 0.01,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A lane change: the reference path moves ``width`` [m] to the right.
@@ -391,7 +393,7 @@ def turn(
     heading: float = np.radians(20.0),
     duration: float = 3.0,
     t_end: float = 12.0,
-    K: Any = None,
+    K: ArrayLike | None = None,
     dt: float = 0.01,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A turn to a new ``heading`` [rad] (to the right for a positive one).
@@ -424,7 +426,7 @@ def push_recovery(
     v: float,
     impulse: float = 5.0,
     t_end: float = 8.0,
-    K: Any = None,
+    K: ArrayLike | None = None,
     dt: float = 0.01,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""Recovery from a sideways push: a roll-torque impulse ``impulse`` [N m s].

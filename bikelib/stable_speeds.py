@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .model import _characteristic_polynomial, polynomial_of_matrices, state_matrices
+from .model import characteristic_polynomial, polynomial_of_matrices, state_matrices
 from .parameters import BenchmarkParameters, Bicycle
 from .validation import MAX_SPEED, as_real_array, as_speeds, check_model_range
 
@@ -34,6 +34,8 @@ __all__ = [
     "stable_range_batch",
     "stable_range_sweep",
     "stability_map",
+    "normalised_polynomial",
+    "hopf_speeds",
 ]
 
 
@@ -82,7 +84,7 @@ def hurwitz_polynomials(p: Bicycle) -> np.ndarray:
     (0.0, 6.0242620154)
     """
     with np.errstate(over="ignore", invalid="ignore"):  # refused below, by name
-        h = _hurwitz_rows(_characteristic_polynomial(p))
+        h = _hurwitz_rows(characteristic_polynomial(p))
     check_model_range(
         p,
         np.all(np.isfinite(h), axis=(-2, -1)),
@@ -92,23 +94,64 @@ def hurwitz_polynomials(p: Bicycle) -> np.ndarray:
     return h
 
 
-def _normalised(a: np.ndarray) -> np.ndarray:
+def normalised_polynomial(a: np.ndarray) -> np.ndarray:
     """The coefficients ``a[..., k, j]`` scaled by a power of two, the largest into [0.5, 1).
 
     The scaling is exact, so the roots and the signs (all that the stable
     speeds depend on) are the very same, but the products of coefficients
     (cubes in H3, sixth powers in a discriminant) no longer overflow.
+
+    Parameters
+    ----------
+    a
+        Coefficients of shape ``S + (5, 5)``, as
+        :func:`bikelib.model.characteristic_polynomial` returns them.
+
+    Returns
+    -------
+    numpy.ndarray
+        The same shape, each ``(5, 5)`` block scaled by its own power of two
+        [dimensionless ratios of the input's units].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark, characteristic_polynomial
+    >>> a = characteristic_polynomial(benchmark())
+    >>> n = normalised_polynomial(a)
+    >>> float(np.max(np.abs(n))) < 1 <= 2 * float(np.max(np.abs(n)))
+    True
+    >>> bool(np.all(np.sign(n) == np.sign(a)))
+    True
     """
     _, exponent = np.frexp(np.max(np.abs(a), axis=(-2, -1), keepdims=True))
     return np.ldexp(a, -exponent)
 
 
-def _hopf_speeds(a: np.ndarray) -> np.ndarray:
-    """The speeds [m/s] where H3 vanishes, from the (normalised) coefficients; ``nan`` where none.
+def hopf_speeds(a: np.ndarray) -> np.ndarray:
+    """The speeds where the Routh-Hurwitz determinant H3 vanishes; ``nan`` where none.
 
     An edge of a stable interval that is one of them is a Hopf bifurcation
     (a pair of roots crosses the imaginary axis); bitwise the same numbers
-    as the edges of :func:`_stability_edges`.
+    as the interval edges of :func:`stable_speed_intervals`.
+
+    Parameters
+    ----------
+    a
+        Coefficients ``a[..., k, j]`` of shape ``S + (5, 5)``, best
+        :func:`normalised_polynomial` ones.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``S + (2,)``: the positive speeds [m/s] at which H3 / v^2 (a
+        quadratic in v^2) vanishes, ``nan`` for a root that does not exist.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark, characteristic_polynomial
+    >>> speeds = hopf_speeds(normalised_polynomial(characteristic_polynomial(benchmark())))
+    >>> [round(float(v), 6) for v in speeds[np.isfinite(speeds)]]
+    [4.292383]
     """
     return np.sqrt(_quadratic_roots(_hurwitz_rows(a)[..., 4, :]))
 
@@ -218,7 +261,7 @@ def stable_speed_intervals(p: BenchmarkParameters) -> list[StableSpeedRange]:
     >>> stable_speed_intervals(benchmark().replace(c=-0.08))
     []
     """
-    return _intervals(_hurwitz_rows(_normalised(_characteristic_polynomial(p))))
+    return _intervals(_hurwitz_rows(normalised_polynomial(characteristic_polynomial(p))))
 
 
 def stable_intervals_of_matrices(
@@ -239,7 +282,7 @@ def stable_intervals_of_matrices(
     >>> stable_intervals_of_matrices(M, -C1, K0, K2, 9.81)  # damping reversed: never stable
     []
     """
-    return _intervals(_hurwitz_rows(_normalised(polynomial_of_matrices(M, C1, K0, K2, g))))
+    return _intervals(_hurwitz_rows(normalised_polynomial(polynomial_of_matrices(M, C1, K0, K2, g))))
 
 
 def stable_speed_range(p: BenchmarkParameters) -> StableSpeedRange | None:
@@ -292,7 +335,9 @@ def stable_range_batch(pb: Bicycle) -> tuple[np.ndarray, np.ndarray]:
 
 def _range_batch(pb: Bicycle, name: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`stable_range_batch`, naming the argument ``name`` in a refusal."""
-    lower, upper, stable = _stability_edges(_hurwitz_rows(_normalised(_characteristic_polynomial(pb, name))))
+    lower, upper, stable = _stability_edges(
+        _hurwitz_rows(normalised_polynomial(characteristic_polynomial(pb, name)))
+    )
     first = np.argmax(stable, axis=-1)
     has = np.any(stable, axis=-1)
     v_weave = np.take_along_axis(lower, first[..., None], axis=-1)[..., 0]

@@ -9,13 +9,18 @@ from __future__ import annotations
 
 import functools
 import types
-from typing import Any
 
 import sympy as sm
 
 from . import notation
-from .model import QUANTITY_NAMES, intermediate_quantities, matrix_entries
-from .parameters import NONNEGATIVE_NAMES, PARAMETER_NAMES, POSITIVE_NAMES, BenchmarkParameters, benchmark
+from .model import QUANTITY_NAMES, Override, intermediate_quantities, matrix_entries
+from .parameters import (
+    NONNEGATIVE_NAMES,
+    PARAMETER_NAMES,
+    POSITIVE_NAMES,
+    BenchmarkParameters,
+    benchmark,
+)
 
 __all__ = [
     "parameter_symbols",
@@ -63,7 +68,7 @@ def parameter_symbols() -> types.SimpleNamespace:
     )
 
 
-def symbolic_quantities(p: Any = None) -> dict[str, sm.Expr]:
+def symbolic_quantities(p: types.SimpleNamespace | None = None) -> dict[str, sm.Expr]:
     r"""The intermediate quantities of Appendix A as SymPy expressions.
 
     Parameters
@@ -81,7 +86,7 @@ def symbolic_quantities(p: Any = None) -> dict[str, sm.Expr]:
     return intermediate_quantities(p, sm.sin, sm.cos)
 
 
-def symbolic_matrices(p: Any = None) -> dict[str, sm.Matrix]:
+def symbolic_matrices(p: types.SimpleNamespace | None = None) -> dict[str, sm.Matrix]:
     r"""``{"M": M, "C1": C1, "K0": K0, "K2": K2}`` as 2x2 SymPy matrices.
 
     Unsimplified: they are exactly the expressions that
@@ -95,7 +100,7 @@ def symbolic_matrices(p: Any = None) -> dict[str, sm.Matrix]:
     return {k: sm.Matrix(v) for k, v in matrix_entries(p, sm.sin, sm.cos).items()}
 
 
-def exact_benchmark_values(p: Any = None) -> dict[sm.Symbol, sm.Expr]:
+def exact_benchmark_values(p: types.SimpleNamespace | None = None) -> dict[sm.Symbol, sm.Expr]:
     r"""Substitutions of the benchmark bicycle as exact numbers.
 
     Decimal values become exact rationals and ``lam`` becomes ``pi/10``,
@@ -121,7 +126,7 @@ def quantity_symbols() -> dict[str, sm.Symbol]:
     return {name: sm.Symbol(QUANTITY_LATEX[name], real=True) for name in QUANTITY_NAMES}
 
 
-def quantity_definitions(p: Any = None) -> dict[str, sm.Expr]:
+def quantity_definitions(p: types.SimpleNamespace | None = None) -> dict[str, sm.Expr]:
     r"""Each intermediate quantity in terms of the parameters and the *earlier* quantities.
 
     The form in which the benchmark's Appendix A (and the thesis' section 1.4)
@@ -145,13 +150,13 @@ def quantity_definitions(p: Any = None) -> dict[str, sm.Expr]:
     return definitions
 
 
-def _symbol_overrides() -> dict[str, Any]:
+def _symbol_overrides() -> dict[str, Override]:
     """Overrides that replace every intermediate quantity by its own symbol."""
     syms = quantity_symbols()
     return {k: (lambda s: lambda p, q: s)(syms[k]) for k in QUANTITY_NAMES}
 
 
-def matrices_in_quantities(p: Any = None) -> dict[str, sm.Matrix]:
+def matrices_in_quantities(p: types.SimpleNamespace | None = None) -> dict[str, sm.Matrix]:
     r"""``M, C1, K0, K2`` in terms of the intermediate quantities' symbols.
 
     >>> matrices_in_quantities()["K0"][0, 0]
@@ -194,7 +199,7 @@ _RECIPROCAL_TRIG = {
 }
 
 
-def is_zero_trig(expr: Any) -> bool:
+def is_zero_trig(expr: sm.Expr | float) -> bool:
     r"""Whether ``expr`` is identically zero, decided by polynomial algebra (no ``simplify``).
 
     For rational functions of symbols and of the sines and cosines of symbols
@@ -290,7 +295,7 @@ def _benchmark_floats(symbols: tuple[sm.Symbol, ...]) -> dict[sm.Symbol, sm.Floa
     return {k: v.evalf(30) for k, v in exact_benchmark_values(p).items()}
 
 
-def parameter_dependence(expr: sm.Expr, p: Any = None) -> frozenset[str]:
+def parameter_dependence(expr: sm.Expr, p: types.SimpleNamespace | None = None) -> frozenset[str]:
     r"""Names of the parameters an expression really depends on.
 
     Each free symbol counts only if changing it changes the value: the
@@ -319,7 +324,7 @@ def parameter_dependence(expr: sm.Expr, p: Any = None) -> frozenset[str]:
 
 
 def dependence_table(
-    matrices: dict[str, sm.Matrix] | None = None, p: Any = None
+    matrices: dict[str, sm.Matrix] | None = None, p: types.SimpleNamespace | None = None
 ) -> dict[tuple[str, int, int], frozenset[str]]:
     r"""For every entry ``(name, row, column)``, the parameters it depends on.
 

@@ -36,18 +36,26 @@ with :math:`CV = vM^{-1}C_1` and :math:`KV = M^{-1}(gK_0 + v^2K_2)`, is
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
-from typing import Any
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .model import (
+    Override,
+    ParameterSource,
+    Value,
     canonical_matrices,
     entries_to_matrices,
     intermediate_quantities,
     matrix_entries,
 )
+from .parameters import BenchmarkParameters, ParameterBatch
 from .validation import as_speeds
+
+if TYPE_CHECKING:  # for the hints only (the formulas take symbols too)
+    pass
 
 __all__ = [
     "THESIS_TABLE_1",
@@ -104,19 +112,28 @@ THESIS_TABLE_2: dict[float, tuple[float, float]] = {
 }
 
 
-def _itxx_as_printed(p: Any, q: dict[str, Any]) -> Any:
+def _itxx_as_printed(
+    p: ParameterSource,
+    q: dict[str, Value],
+) -> Value:
     """I_Txx with m_H r_H^2 + m_B r_B^2, r read as the distance from the origin."""
     rB2 = p.xB**2 + p.zB**2
     rH2 = p.xH**2 + p.zH**2
     return p.IRxx + p.IBxx + p.IFxx + p.IHxx + p.mR * p.rR**2 + p.mH * rH2 + p.mF * p.rF**2 + p.mB * rB2
 
 
-def _za_as_printed(p: Any, q: dict[str, Any]) -> Any:
+def _za_as_printed(
+    p: ParameterSource,
+    q: dict[str, Value],
+) -> Value:
     """z_A with x_H m_H in place of z_H m_H."""
     return (p.xH * p.mH - p.rF * p.mF) / q["mA"]
 
 
-def _sa_as_printed(p: Any, q: dict[str, Any]) -> Any:
+def _sa_as_printed(
+    p: ParameterSource,
+    q: dict[str, Value],
+) -> Value:
     """S_A with mu I_Txz in place of mu m_T x_T."""
     return q["mA"] * q["uA"] + q["mu"] * q["ITxz"]
 
@@ -124,7 +141,7 @@ def _sa_as_printed(p: Any, q: dict[str, Any]) -> Any:
 #: The thesis' misprinted intermediate quantities, as overrides for
 #: :func:`bikelib.model.intermediate_quantities` (``"C1"`` is a matrix entry,
 #: handled by :func:`thesis_matrices`).
-MISPRINTS: dict[str, Callable[[Any, dict[str, Any]], Any] | None] = {
+MISPRINTS: dict[str, Override | None] = {
     "ITxx": _itxx_as_printed,
     "zA": _za_as_printed,
     "SA": _sa_as_printed,
@@ -140,13 +157,15 @@ def _check_misprints(misprints: Iterable[str]) -> tuple[str, ...]:
     return chosen
 
 
-def thesis_quantities(p: Any, misprints: Iterable[str] = tuple(MISPRINTS)) -> dict[str, Any]:
+def thesis_quantities(
+    p: BenchmarkParameters | ParameterBatch, misprints: Iterable[str] = tuple(MISPRINTS)
+) -> dict[str, float | np.ndarray]:
     """The intermediate quantities with some of the thesis' misprints.
 
     Parameters
     ----------
     p
-        The bicycle (see :func:`bikelib.model.intermediate_quantities`).
+        The bicycle, or a batch of bicycles (see :func:`bikelib.model.intermediate_quantities`).
     misprints
         Names of :data:`MISPRINTS` to apply (default: all of them); every
         other quantity is the benchmark's.
@@ -164,19 +183,19 @@ def thesis_quantities(p: Any, misprints: Iterable[str] = tuple(MISPRINTS)) -> di
     (0.364286, -0.55)
     """
     chosen = _check_misprints(misprints)
-    overrides = {m: MISPRINTS[m] for m in chosen if MISPRINTS[m] is not None}
+    overrides = {m: f for m in chosen if (f := MISPRINTS[m]) is not None}
     return intermediate_quantities(p, overrides=overrides)
 
 
 def thesis_matrices(
-    p: Any, misprints: Iterable[str] = tuple(MISPRINTS)
+    p: BenchmarkParameters | ParameterBatch, misprints: Iterable[str] = tuple(MISPRINTS)
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     r"""``(M, C1, K0, K2)`` computed with some of the thesis' misprints.
 
     Parameters
     ----------
     p
-        The bicycle.
+        The bicycle, or a batch of bicycles.
     misprints
         Names of :data:`MISPRINTS` to apply (default: all). With ``"C1"``,
         the entry :math:`C_{1\phi\delta}` is the thesis' one, which has
@@ -196,7 +215,7 @@ def thesis_matrices(
     (22.757365, 33.866414)
     """
     chosen = _check_misprints(misprints)
-    overrides = {m: MISPRINTS[m] for m in chosen if MISPRINTS[m] is not None}
+    overrides = {m: f for m in chosen if (f := MISPRINTS[m]) is not None}
     e = matrix_entries(p, overrides=overrides)
     M, C1, K0, K2 = entries_to_matrices(e)
     if "C1" in chosen:
@@ -206,7 +225,7 @@ def thesis_matrices(
     return M, C1, K0, K2
 
 
-def thesis_state_matrix(p: Any, v: Any) -> np.ndarray:
+def thesis_state_matrix(p: BenchmarkParameters, v: ArrayLike) -> np.ndarray:
     r"""The state matrix as the thesis' eqs. 11 and 15 print it.
 
     :math:`A = \begin{bmatrix} 0 & I \\ CV & KV \end{bmatrix}` with
@@ -245,7 +264,7 @@ def thesis_state_matrix(p: Any, v: Any) -> np.ndarray:
     return A
 
 
-def thesis_input_matrix(p: Any) -> np.ndarray:
+def thesis_input_matrix(p: BenchmarkParameters) -> np.ndarray:
     r"""The single input column of the thesis' eq. 15, ``(0, 0, M^-1_21, M^-1_22)``.
 
     Eq. 12 writes :math:`B = [0; M^{-1}]`, a 4x2 matrix (two inputs), while

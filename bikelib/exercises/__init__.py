@@ -28,16 +28,16 @@ import importlib
 import pkgutil
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["check", "register_answer", "answer", "labels"]
 
 
 @dataclass(frozen=True)
 class _Answer:
-    compute: Callable[[], Any]
+    compute: Callable[[], ArrayLike]
     rtol: float
     atol: float
     hint: str
@@ -55,13 +55,13 @@ _loaded = False
 
 def register_answer(
     label: str,
-    compute: Callable[[], Any],
+    compute: Callable[[], ArrayLike],
     *,
     rtol: float = 1e-3,
     atol: float = 0.0,
     hint: str,
     unit: str = "",
-) -> Callable[[], Any]:
+) -> Callable[[], ArrayLike]:
     """Register how to compute the answer of exercise ``label``.
 
     Parameters
@@ -115,11 +115,13 @@ def register_answer(
     return compute
 
 
-def answer(label: str, **options: Any) -> Callable[[Callable[[], Any]], Callable[[], Any]]:
-    """Decorator form of :func:`register_answer`: ``@answer("ex-...", hint=...)``."""
+def answer(
+    label: str, *, rtol: float = 1e-3, atol: float = 0.0, hint: str, unit: str = ""
+) -> Callable[[Callable[[], ArrayLike]], Callable[[], ArrayLike]]:
+    """Decorator form of :func:`register_answer`: ``@answer("ex-...", hint=...)``, with its options."""
 
-    def decorate(compute: Callable[[], Any]) -> Callable[[], Any]:
-        return register_answer(label, compute, **options)
+    def decorate(compute: Callable[[], ArrayLike]) -> Callable[[], ArrayLike]:
+        return register_answer(label, compute, rtol=rtol, atol=atol, hint=hint, unit=unit)
 
     return decorate
 
@@ -150,7 +152,7 @@ def _fmt(value: np.ndarray, unit: str) -> str:
     return f"{text} {unit}".strip()
 
 
-def _as_numbers(value: Any, label: str, kind: type) -> np.ndarray:
+def _as_numbers(value: ArrayLike, label: str, kind: type) -> np.ndarray:
     """``value`` as an array of ``kind`` (float or complex), or a ValueError."""
     if isinstance(value, (str, bytes, bool, np.bool_)):
         raise TypeError(f"value = {value!r}: the answer to {label} is a number or an array of numbers")
@@ -167,7 +169,7 @@ def _as_numbers(value: Any, label: str, kind: type) -> np.ndarray:
     return numbers.real.astype(float) if kind is float else numbers
 
 
-def check(label: str, value: Any) -> bool:
+def check(label: str, value: ArrayLike) -> bool:
     """Tell a student whether ``value`` answers exercise ``label``; never reveal it.
 
     Prints one line of feedback and returns ``True`` if correct. The
