@@ -33,10 +33,10 @@ from sphinx_external_toc.parsing import parse_toc_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 TAG = "solution"
-#: Top-level entries of the repository that are not part of the book's sources.
+#: Entries of the repository that are not part of the book's sources (nor is any hidden one, such
+#: as .git, .venv or a tool's cache).
 NOT_BOOK = frozenset(
-    ".git .venv _build bikelib bikelib.egg-info tests benchmarks scripts assignments .ci __pycache__ "
-    ".ipynb_checkpoints .pytest_cache node_modules".split()
+    "_build bikelib bikelib.egg-info tests benchmarks scripts assignments __pycache__".split()
 )
 DEFAULT_COPY, DEFAULT_OUT = ROOT / "_build" / "student-src", ROOT / "_build" / "student"
 _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)
@@ -122,7 +122,7 @@ def strip_notebook(nb: nbformat.NotebookNode) -> tuple[nbformat.NotebookNode, li
 def book_files(src: Path = ROOT) -> list[Path]:
     """Every file of the book's sources below ``src`` (relative paths), sorted."""
     paths = (p.relative_to(src) for p in sorted(Path(src).rglob("*")) if p.is_file())
-    return [p for p in paths if not NOT_BOOK.intersection(p.parts)]
+    return [p for p in paths if not NOT_BOOK.intersection(p.parts) and not any(d[0] == "." for d in p.parts)]
 
 
 def toc_documents(src: Path = ROOT) -> list[Path]:

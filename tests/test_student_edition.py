@@ -271,3 +271,21 @@ def test_student_edition_of_the_book_leaks_no_solution():
     for page in (html_dir / "_sources").rglob("*.ipynb"):
         nb = nbformat.read(page, as_version=4)
         assert not [c for c in nb.cells if "solution" in c.metadata.get("tags", [])], page
+
+
+def test_book_files_leave_out_tools_and_hidden_caches(tmp_path):
+    """The copy holds the book's sources only: no library, tests, build or tool caches."""
+    for name in [
+        "_toc.yml",
+        "notebooks/a.ipynb",
+        ".ruff_cache/0.1/x",
+        ".hypothesis/examples/y",
+        ".git/HEAD",
+        "bikelib/model.py",
+        "tests/test_a.py",
+        "_build/html/index.html",
+        "book/.ipynb_checkpoints/b.md",
+    ]:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text("x")
+    assert se.book_files(tmp_path) == [Path("_toc.yml"), Path("notebooks/a.ipynb")]
