@@ -75,6 +75,26 @@ def _names(signals: str | Sequence[str], known: Sequence[str], what: str) -> lis
 def input_matrix(B: np.ndarray, inputs: str | Sequence[str] = "T_delta") -> np.ndarray:
     """The columns of ``B`` (shape ``(..., n, 2)``) of the named inputs.
 
+    Parameters
+    ----------
+    B
+        Input matrices of :func:`bikelib.model.state_matrices`, columns
+        ``T_phi, T_delta`` [1/(kg m^2)].
+    inputs
+        ``"T_phi"``, ``"T_delta"`` or a list of them, in the order wanted.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., n, m)`` for ``m`` inputs [1/(kg m^2)].
+
+    Raises
+    ------
+    ValueError
+        If an input is not one of ``T_phi, T_delta``, or none is named.
+
+    Examples
+    --------
     >>> import bikelib
     >>> _, B = bikelib.state_matrices(bikelib.benchmark(), 5.0)
     >>> input_matrix(B, "T_delta").shape
@@ -87,9 +107,33 @@ def input_matrix(B: np.ndarray, inputs: str | Sequence[str] = "T_delta") -> np.n
 def output_matrix(sensors: str | Sequence[str] = "delta", n_states: int = 4) -> np.ndarray:
     """The output matrix ``C`` of a set of sensors, each measuring one state.
 
+    Parameters
+    ----------
+    sensors
+        A state name of :data:`SENSORS` (``"phi"``, ``"delta"``,
+        ``"phi_dot"``, ``"delta_dot"``) or a list of them, one row each.
+    n_states
+        The number of states, the columns of ``C``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k, n_states)`` for ``k`` sensors, rows of the identity [-].
+
+    Raises
+    ------
+    ValueError
+        If a sensor is not a state name, or none is named.
+
+    Examples
+    --------
     >>> output_matrix(["delta", "phi_dot"])
     array([[0., 1., 0., 0.],
            [0., 0., 1., 0.]])
+    >>> output_matrix("roll")
+    Traceback (most recent call last):
+    ...
+    ValueError: sensors = 'roll': not one of phi, delta, phi_dot, delta_dot
     """
     rows = [SENSORS[name] for name in _names(sensors, STATE_NAMES, "sensors")]
     return np.eye(n_states)[rows]
@@ -140,10 +184,22 @@ def observability_matrices(
 ) -> np.ndarray:
     r"""Observability matrices :math:`[C; CA; CA^2; CA^3]` against speed.
 
-    ``sensors`` names the measured states: ``"delta"`` (steer angle, the
-    output of the thesis), ``"phi_dot"`` (roll rate, a gyro), ``"phi"``,
-    ``"delta_dot"``, or a list of them. Shape ``(n, 4 k, 4)`` for ``k``
-    sensors.
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], scalar or 1-D array of ``n`` speeds.
+    sensors
+        The measured states: ``"delta"`` (steer angle, the output of the
+        thesis), ``"phi_dot"`` (roll rate, a gyro), ``"phi"``,
+        ``"delta_dot"``, or a list of them.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n, 4 k, 4)`` for ``k`` sensors (``(4 k, 4)`` for a scalar
+        speed).
 
     Examples
     --------
@@ -162,6 +218,20 @@ def singular_values(W: np.ndarray) -> np.ndarray:
     The ratio of the smallest to the largest measures how close the
     bicycle is to losing controllability (observability) at each speed.
 
+    Parameters
+    ----------
+    W
+        Matrices of shape ``(..., r, c)``, such as those of
+        :func:`controllability_matrices`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., k)`` with ``k = min(r, c)``, in the unit of the
+        entries.
+
+    Examples
+    --------
     >>> singular_values(np.diag([3.0, 1e-3])).tolist()
     [3.0, 0.001]
     """
@@ -250,6 +320,21 @@ def uncontrollable_speeds(
     columns is orthogonal to each), so those common speeds are kept if the
     PBH test confirms them.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+    inputs
+        ``"T_delta"``, ``"T_phi"`` or both (a list).
+    v_range
+        The speeds searched, ``(v_min, v_max)`` [m/s]
+        (:func:`bikelib.validation.check_speed_range`).
+
+    Returns
+    -------
+    numpy.ndarray
+        The speeds, ascending, 1-D (empty if there is none) [m/s].
+
     Examples
     --------
     >>> import bikelib
@@ -274,6 +359,21 @@ def unobservable_speeds(
 
     The dual of :func:`uncontrollable_speeds` (determinant of the
     observability matrix of each sensor, then the common speeds of a set).
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    sensors
+        A state name or a list of them, as for :func:`observability_matrices`.
+    v_range
+        The speeds searched, ``(v_min, v_max)`` [m/s]
+        (:func:`bikelib.validation.check_speed_range`).
+
+    Returns
+    -------
+    numpy.ndarray
+        The speeds, ascending, 1-D (empty if there is none) [m/s].
 
     Examples
     --------
@@ -332,10 +432,20 @@ def pbh_lost_mode(
     deficient and that matrix's smallest singular value (zero exactly where
     the mode is lost).
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], scalar or 1-D array of ``n`` speeds.
+    inputs
+        ``"T_delta"``, ``"T_phi"`` or both (a list).
+
     Returns
     -------
     lam : numpy.ndarray
-        The eigenvalue [1/s] (complex), one per speed.
+        The eigenvalue [1/s] (complex), one per speed (shape ``(n,)``, or
+        ``()`` for a scalar speed).
     sigma : numpy.ndarray
         The smallest singular value of its PBH matrix [1/s].
 
@@ -363,12 +473,23 @@ def steer_uncontrollable_speeds(p: BenchmarkParameters) -> tuple[np.ndarray, np.
     falling over like an inverted pendulum with its steer locked at zero),
     and the second entry is a quadratic in ``v`` for each sign.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+
     Returns
     -------
     speeds : numpy.ndarray
         The real non-negative roots [m/s], sorted.
     modes : numpy.ndarray
         The eigenvalue lost at each speed [1/s] (``+s0`` or ``-s0``).
+
+    Raises
+    ------
+    ValueError
+        If :math:`M_{\phi\phi} K_{0\phi\phi} \ge 0` (a centre of mass not
+        above the ground): then no real :math:`s_0` exists.
 
     Examples
     --------
@@ -407,6 +528,13 @@ def steer_torque_zeros(p: BenchmarkParameters, v: ArrayLike) -> dict[str, np.nda
         \frac{\phi}{T_\delta} = \frac{-P_{\phi\delta}(s)}{\det P(s)}, \qquad
         \frac{\delta}{T_\delta} = \frac{P_{\phi\phi}(s)}{\det P(s)}.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], scalar or 1-D array of ``n`` speeds.
+
     Returns
     -------
     dict
@@ -439,6 +567,23 @@ def roll_zero_speed(p: BenchmarkParameters) -> float:
     coefficients differ in sign; with :math:`M_{\phi\delta}, C_{1\phi\delta}
     > 0` that is while the last one is negative, below
     :math:`v_z = \sqrt{-gK_{0\phi\delta}/K_{2\phi\delta}}`.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+
+    Returns
+    -------
+    float
+        :math:`v_z` [m/s].
+
+    Raises
+    ------
+    ValueError
+        Unless the signs of :math:`M_{\phi\delta}, C_{1\phi\delta},
+        K_{0\phi\delta}, K_{2\phi\delta}` are ``+, +, -, +`` (as for the
+        benchmark), which this speed assumes.
 
     Examples
     --------

@@ -50,6 +50,23 @@ def bryson_weights(*maxima: float) -> np.ndarray:
     reaching its largest acceptable value costs the same for all of them;
     ``inf`` leaves a quantity unweighted.
 
+    Parameters
+    ----------
+    *maxima
+        The largest acceptable value of each state (or input), in its unit
+        (e.g. [rad], [rad/s], [N m]); ``inf`` for no weight.
+
+    Returns
+    -------
+    numpy.ndarray
+        The diagonal weight matrix ``(k, k)`` for ``k`` maxima, in the inverse
+        square of each quantity's unit.
+
+    Raises
+    ------
+    ValueError
+        If no maximum is given or one is not positive (zero, negative, nan).
+
     Examples
     --------
     >>> bryson_weights(0.5, np.inf, 2.0).tolist()
@@ -221,6 +238,25 @@ def lqr(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> tuple[np.ndar
 def lqr_gains(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> np.ndarray:
     """The gains ``K`` of :func:`lqr` alone, ``(..., m, n)`` (``u = -K x``).
 
+    Parameters
+    ----------
+    A, B
+        Shapes ``(..., n, n)`` and ``(..., n, m)``.
+    Q, R
+        Weights, as in :func:`lqr`: ``(n, n)`` symmetric positive
+        semi-definite and ``(m, m)`` symmetric positive definite (or batches
+        that broadcast); a scalar ``R`` for one input.
+
+    Returns
+    -------
+    numpy.ndarray
+        Gains, ``(..., m, n)``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`lqr`.
+
     Examples
     --------
     >>> import bikelib
@@ -246,6 +282,34 @@ def lqr_schedule(
     ``(n, m, 4)``, Riccati solutions ``S`` ``(n, 4, 4)``, closed-loop
     eigenvalues ``E`` ``(n, 4)`` (no leading axis for a scalar speed); the
     control is ``u = -K(v) x``.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    speeds
+        Forward speed or speeds [m/s], a scalar or 1-D.
+    Q, R
+        Weights on the four states ``(4, 4)`` and on the ``m`` inputs
+        ``(m, m)``, as in :func:`lqr` (a scalar ``R`` for one input).
+    inputs
+        The input or inputs the controller uses, of
+        ``bikelib.model.INPUT_NAMES`` (``"T_phi"``, ``"T_delta"``).
+
+    Returns
+    -------
+    K : numpy.ndarray
+        Gains at each speed, ``(n, m, 4)``.
+    S : numpy.ndarray
+        Solutions of the Riccati equation, ``(n, 4, 4)``.
+    E : numpy.ndarray
+        Closed-loop eigenvalues [1/s], ``(n, 4)``, sorted by real part, then
+        imaginary part.
+
+    Raises
+    ------
+    ValueError
+        If a speed is invalid, an input name unknown, or as :func:`lqr`.
 
     Examples
     --------
@@ -326,6 +390,24 @@ def closed_loop_eigenvalues(
     ``K`` is one gain ``(m, 4)`` used at every speed (fixed gains) or a
     schedule ``(n, m, 4)``.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+    speeds
+        Forward speed or ``n`` speeds [m/s], a scalar or 1-D.
+    K
+        State-feedback gains, ``u = -K x``: ``(m, 4)`` or ``(n, m, 4)``.
+    inputs
+        The ``m`` inputs ``K`` drives, of ``bikelib.model.INPUT_NAMES``
+        (``"T_phi"``, ``"T_delta"``).
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex eigenvalues [1/s], ``(4,)`` for a scalar speed or ``(n, 4)``,
+        each row sorted by real part, then imaginary part.
+
     Examples
     --------
     >>> import bikelib
@@ -352,6 +434,21 @@ def observer_closed_loop(
 
     By the separation principle its eigenvalues are those of
     :math:`A - BK` and of :math:`A - LC`.
+
+    Parameters
+    ----------
+    A, B, C
+        The plant: ``(..., n, n)``, ``(..., n, m)`` and ``(..., p, n)``.
+    K
+        State-feedback gain on the estimate, ``(..., m, n)``.
+    L
+        Observer gain, ``(..., n, p)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The closed-loop state matrix, ``(..., 2n, 2n)``, of the state
+        ``(x, x_hat)``.
 
     Examples
     --------
@@ -396,7 +493,27 @@ def _transfer_function(sys: control.StateSpace) -> control.TransferFunction:
 
 
 class InputMargins(NamedTuple):
-    """Margins of a single-input loop broken at the plant input (arrays over the batch)."""
+    """Margins of a single-input loop broken at the plant input (arrays over the batch).
+
+    Returned by :func:`input_margins`; the loop is stable for every factor on
+    the input between ``lower`` and ``upper``.
+
+    Parameters
+    ----------
+    lower
+        Smallest stable factor on the input [-].
+    upper
+        Largest stable factor on the input [-].
+    phase
+        Phase margin [deg].
+
+    Examples
+    --------
+    >>> A = np.array([[0.0, 1.0], [1.0, 0.0]]); B = np.array([[0.0], [1.0]])
+    >>> m = input_margins(A, B, np.array([[2.0, 1.0]]))
+    >>> m._fields, bool(m.lower < 1 < m.upper)
+    (('lower', 'upper', 'phase'), True)
+    """
 
     #: Smallest factor on the input for which the loop is stable (0 if none down to 0).
     lower: np.ndarray
@@ -427,6 +544,23 @@ def input_margins(
     nearest crossing factor below 1 (``lower``, 0 if none) and the nearest
     above 1 (``upper``, ``inf`` if none). ``phase`` is the phase margin
     [deg], the one nearest to zero over the gain crossovers.
+
+    Parameters
+    ----------
+    A, B
+        The plant, ``(..., n, n)`` and ``(..., n, 1)`` (one input).
+    K
+        State-feedback gain, ``u = -K x`` (or ``u = -K x_hat``), ``(..., 1, n)``.
+    C, L
+        The output matrix ``(..., p, n)`` and the observer gain ``(..., n, p)``
+        of an observer-based controller; with ``L`` ``None``, state feedback
+        (``C`` is not used then).
+
+    Returns
+    -------
+    InputMargins
+        ``lower`` and ``upper`` factors [-] and ``phase`` margin [deg], each an
+        array of the batch's shape (``()`` for one system).
 
     Raises
     ------

@@ -20,6 +20,11 @@ def bicycle_geometry(p: BenchmarkParameters) -> dict[str, np.ndarray]:
     point, height up from the ground (the benchmark's z points down, so
     ``height = -z``).
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+
     Returns
     -------
     dict

@@ -196,6 +196,27 @@ def bicycleparameters_speed(source: object) -> float | None:
     :func:`from_bicycleparameters` leaves it out and this function returns it
     (its nominal value), read from any ``source`` that function accepts.
 
+    Parameters
+    ----------
+    source
+        A dict, an object with a ``parameters`` dict or the path of a file,
+        as for :func:`from_bicycleparameters`.
+
+    Returns
+    -------
+    float or None
+        The speed [m/s], or ``None`` if the set has none.
+
+    Raises
+    ------
+    TypeError
+        If ``source`` is none of those forms, or ``v`` is not a real number.
+    ValueError
+        If ``v`` is not finite, or ``source`` is a file that is not a
+        BicycleParameters set.
+    ImportError
+        If ``source`` is a YAML file and PyYAML is not installed.
+
     Examples
     --------
     >>> from bikelib import benchmark
@@ -203,6 +224,10 @@ def bicycleparameters_speed(source: object) -> float | None:
     5.0
     >>> bicycleparameters_speed(benchmark().to_dict()) is None
     True
+    >>> bicycleparameters_speed({"v": "fast"})
+    Traceback (most recent call last):
+    ...
+    TypeError: v = 'fast': must be a real number [m/s], not str
     """
     values, origin = _read(source)
     if "v" not in values:

@@ -68,6 +68,14 @@ def _entry_name(matrix: str, i: int, j: int) -> str:
 def entry_symbols() -> dict[str, sm.Matrix]:
     """Matrices of real symbols ``M_00, M_01, ...``, one per entry of ``M, C1, K0, K2``.
 
+    Returns
+    -------
+    dict
+        ``{name: matrix}`` for the names of :data:`MATRIX_NAMES`, each a 2x2
+        :class:`sympy.Matrix` of the symbols ``<name>_<row><column>``.
+
+    Examples
+    --------
     >>> entry_symbols()["C1"]
     Matrix([
     [C1_00, C1_01],
@@ -137,8 +145,18 @@ def characteristic_coefficients(zeros: bool = True) -> dict[tuple[int, int], sm.
 def coefficient_symbols() -> dict[tuple[int, int], sm.Symbol]:
     """One real symbol ``a_kj`` per coefficient of :func:`characteristic_coefficients`.
 
+    Returns
+    -------
+    dict
+        ``{(k, j): a_kj}`` for the nine pairs ``(k, j)`` of
+        :func:`characteristic_coefficients`.
+
+    Examples
+    --------
     >>> coefficient_symbols()[3, 1]
     a_31
+    >>> len(coefficient_symbols())
+    9
     """
     return {(k, j): sm.Symbol(f"a_{k}{j}", real=True) for k, j in _COEFFICIENTS}
 
@@ -386,8 +404,18 @@ def javascript_model(constants: Mapping[str, object] | None = None) -> str:
     of three coefficients) evaluate :func:`javascript_assignments`; ``p`` is
     an object with the 26 parameters by name (unchecked: the hand-written
     ``bikelib.js`` validates them first). ``bikelibModel.constants`` holds
-    ``constants``, a mapping of values that ``json.dumps`` can write, as
-    JSON (default :func:`site_constants`).
+    ``constants`` as JSON.
+
+    Parameters
+    ----------
+    constants
+        A mapping of values that ``json.dumps`` can write, its numbers finite
+        (default :func:`site_constants`).
+
+    Returns
+    -------
+    str
+        The JavaScript source of the script.
 
     Examples
     --------
@@ -417,6 +445,19 @@ def javascript_model(constants: Mapping[str, object] | None = None) -> str:
 def write_javascript_model(path: str | Path) -> Path:
     """Write :func:`javascript_model` to ``path`` (its directory is created), and return the path.
 
+    Parameters
+    ----------
+    path
+        The file to write (UTF-8), e.g. ``_static/bikelib_model.js`` of the
+        build; an existing file is replaced.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``, as a :class:`pathlib.Path`.
+
+    Examples
+    --------
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as d:
     ...     out = write_javascript_model(Path(d, "_static", "bikelib_model.js"))

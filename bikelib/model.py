@@ -115,6 +115,20 @@ def spin_per_radius(inertia: Value, radius: Value) -> Value:
     radius comes with spin inertia, which no bicycle has); SymPy
     expressions get the plain quotient.
 
+    Parameters
+    ----------
+    inertia
+        The wheel's spin inertia :math:`I_{yy}` [kg m^2]: a number, an array
+        or a SymPy expression.
+    radius
+        The wheel's radius [m], of the same kind (arrays broadcast together).
+
+    Returns
+    -------
+    float, numpy.ndarray or sympy.Expr
+        :math:`I_{yy}/r` [kg m]: a float for numbers, an array of the
+        broadcast shape for arrays, the quotient for symbols.
+
     Examples
     --------
     >>> spin_per_radius(0.12, 0.3), spin_per_radius(0.0, 0.0)
@@ -256,11 +270,24 @@ def matrix_entries(
 ]:
     r"""Entries of :math:`M, C_1, K_0, K_2` as nested tuples (benchmark App. A).
 
-    Same arguments as :func:`intermediate_quantities` (``overrides`` are
-    passed on to it); the result is a dict
-    ``{"M": ((Mpp, Mpd), (Mdp, Mdd)), "C1": ..., "K0": ..., "K2": ...}``.
-    Units: M [kg m^2], C1 [kg m^2/s per m/s = kg m], K0 [kg m] (times g gives
-    N m/rad), K2 [kg] (times v^2 gives N m/rad).
+    Parameters
+    ----------
+    p, sin, cos, overrides
+        As for :func:`intermediate_quantities` (``overrides`` are passed on
+        to it).
+
+    Returns
+    -------
+    dict
+        ``{"M": ((Mpp, Mpd), (Mdp, Mdd)), "C1": ..., "K0": ..., "K2": ...}``,
+        each entry a float, an array or a SymPy expression as the
+        parameters are. Units: M [kg m^2], C1 [kg m^2/s per m/s = kg m], K0
+        [kg m] (times g gives N m/rad), K2 [kg] (times v^2 gives N m/rad).
+
+    Raises
+    ------
+    ValueError
+        If ``overrides`` names a quantity that does not exist.
 
     Examples
     --------
@@ -296,8 +323,18 @@ def entries_to_matrices(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The matrices ``(M, C1, K0, K2)`` as arrays from the nested entries of :func:`matrix_entries`.
 
-    Entries may be scalars or arrays that broadcast together (a batch of
-    bicycles); each matrix then has shape ``broadcast_shape + (2, 2)``.
+    Parameters
+    ----------
+    entries
+        The dict of :func:`matrix_entries`: for each of ``"M"``, ``"C1"``,
+        ``"K0"``, ``"K2"`` the 2x2 entries as nested tuples, scalars or
+        arrays that broadcast together (a batch of bicycles).
+
+    Returns
+    -------
+    M, C1, K0, K2 : numpy.ndarray
+        Float arrays of shape ``(2, 2)``, or ``broadcast_shape + (2, 2)`` for
+        array entries [the units of :func:`matrix_entries`].
 
     Examples
     --------
@@ -512,6 +549,19 @@ def first_order_form(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> tuple[np.ndarr
 def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
     """Eigenvalues of a stack of square matrices, each row sorted by real, then imaginary part.
 
+    Parameters
+    ----------
+    A
+        Square matrices, shape ``(..., k, k)``, such as the state matrices
+        of :func:`state_matrices` [1/s and 1/s^2 entries].
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, shape ``(..., k)`` [1/s for state matrices].
+
+    Examples
+    --------
     >>> sorted_eigenvalues(np.diag([2.0, -1.0])).tolist()
     [(-1+0j), (2+0j)]
     """
@@ -528,12 +578,35 @@ def state_space(p: BenchmarkParameters, v: float) -> control.StateSpace:
     pick outputs with python-control's indexing, e.g. ``sys[1, 1]`` for steer
     torque to steer angle, the output the thesis chose.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], one number.
+
+    Returns
+    -------
+    control.StateSpace
+        The system :math:`(A, B, I, 0)` of :func:`state_matrices` at ``v``,
+        named ``bicycle_v<v>`` (time in [s], angles in [rad], torques in
+        [N m]).
+
+    Raises
+    ------
+    ValueError
+        If ``v`` is not a scalar, or not a valid speed.
+
     Examples
     --------
     >>> from bikelib import benchmark
     >>> sys = state_space(benchmark(), 5.0)
     >>> sys.input_labels, sys.output_labels[1]
     (['T_phi', 'T_delta'], 'delta')
+    >>> state_space(benchmark(), [4.0, 5.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: v = [4.0, 5.0]: state_space takes one speed (a scalar)
     """
     import control
 
@@ -604,6 +677,13 @@ def eigenvalues_in_chunks(
     sort
         Sort each row by real part (:func:`sorted_eigenvalues`); otherwise
         LAPACK's order.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, shape ``(n, 4)`` for ``n`` speeds, ``(4,)`` for a scalar
+        speed, ``numpy.broadcast_shapes((n,), S) + (4,)`` for a batch of
+        shape ``S`` [1/s].
 
     Examples
     --------

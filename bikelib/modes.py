@@ -52,7 +52,25 @@ _PERMUTATIONS = np.array(list(itertools.permutations(range(4))))  # (24, 4)
 
 
 class TrackedModes(NamedTuple):
-    """Eigenvalues against speed, labelled by mode (see :func:`track_modes`)."""
+    """Eigenvalues against speed, labelled by mode (see :func:`track_modes`).
+
+    Parameters
+    ----------
+    speeds
+        The speeds [m/s], shape ``(n,)``.
+    eigenvalues
+        The eigenvalues [1/s], complex, shape ``(n, 4)``, columns labelled by
+        :data:`MODE_LABELS`.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> tm = track_modes(benchmark(), np.linspace(0.0, 10.0, 201))
+    >>> tm.speeds.shape, tm.eigenvalues.shape
+    ((201,), (201, 4))
+    >>> MODE_LABELS, tm.eigenvalues[-1].real.round(4)  # at 10 m/s
+    (('weave', 'weave', 'capsize', 'caster'), array([ -3.7202,  -3.7202,   0.1611, -24.6246]))
+    """
 
     speeds: np.ndarray
     """The speeds [m/s], shape ``(n,)``."""
@@ -60,7 +78,38 @@ class TrackedModes(NamedTuple):
     """Complex, shape ``(n, 4)`` [1/s]; columns labelled by :data:`MODE_LABELS`."""
 
     def mode(self, label: str) -> np.ndarray:
-        """The column(s) of one mode: ``(n, 2)`` for weave, ``(n,)`` otherwise."""
+        """The column(s) of one mode: ``(n, 2)`` for weave, ``(n,)`` otherwise.
+
+        Parameters
+        ----------
+        label
+            The mode: ``"weave"``, ``"capsize"`` or ``"caster"`` (:data:`MODE_LABELS`).
+
+        Returns
+        -------
+        numpy.ndarray
+            The mode's eigenvalues [1/s], complex: the weave's pair ``(n, 2)``
+            (the oscillatory root with the positive imaginary part first), the
+            capsize's or the caster's ``(n,)``.
+
+        Raises
+        ------
+        ValueError
+            If ``label`` is not one of the three modes.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> tm = track_modes(benchmark(), np.linspace(0.0, 10.0, 201))
+        >>> tm.mode("weave").shape, tm.mode("caster").shape
+        ((201, 2), (201,))
+        >>> tm.mode("caster")[-1].real.round(4)  # at 10 m/s
+        np.float64(-24.6246)
+        >>> tm.mode("wobble")
+        Traceback (most recent call last):
+        ...
+        ValueError: label = 'wobble': must be one of 'weave', 'capsize', 'caster'
+        """
         if label not in MODE_LABELS:
             raise ValueError(f"label = {label!r}: must be one of 'weave', 'capsize', 'caster'")
         cols = [i for i, name in enumerate(MODE_LABELS) if name == label]
@@ -160,7 +209,30 @@ def track_modes(p: BenchmarkParameters, speeds: ArrayLike) -> TrackedModes:
 
 
 class CharacteristicSpeeds(NamedTuple):
-    """The characteristic speeds of a bicycle (see :func:`characteristic_speeds`)."""
+    """The characteristic speeds of a bicycle (see :func:`characteristic_speeds`).
+
+    Parameters
+    ----------
+    v_d
+        Speed [m/s] where the two real eigenvalues meet.
+    s_d
+        The double eigenvalue [1/s] at ``v_d``.
+    v_weave
+        Weave speed [m/s].
+    omega_weave
+        Weave angular frequency [rad/s] at the weave speed.
+    v_capsize
+        Capsize speed [m/s].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> CharacteristicSpeeds._fields
+    ('v_d', 's_d', 'v_weave', 'omega_weave', 'v_capsize')
+    >>> cs = characteristic_speeds(benchmark())
+    >>> round(cs.s_d, 4), round(cs.v_capsize - cs.v_weave, 4)  # width of the stable range [m/s]
+    (3.7829, 1.7319)
+    """
 
     v_d: float
     """Speed [m/s] where the two real eigenvalues meet and become the weave oscillation."""
@@ -257,6 +329,17 @@ def characteristic_speeds(p: BenchmarkParameters) -> CharacteristicSpeeds:
     Values that do not exist for the bicycle (or only beyond ``MAX_SPEED``,
     for ``v_d``) are ``nan``.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+
+    Returns
+    -------
+    CharacteristicSpeeds
+        ``v_d, s_d, v_weave, omega_weave, v_capsize`` as floats [m/s, 1/s,
+        m/s, rad/s, m/s], ``nan`` where one does not exist.
+
     Examples
     --------
     >>> from bikelib import benchmark
@@ -297,7 +380,25 @@ def characteristic_speeds(p: BenchmarkParameters) -> CharacteristicSpeeds:
 
 
 class ModeShapes(NamedTuple):
-    """Eigenvectors of the tracked modes (see :func:`mode_shapes`)."""
+    """Eigenvectors of the tracked modes (see :func:`mode_shapes`).
+
+    Parameters
+    ----------
+    modes
+        The tracked eigenvalues the vectors belong to.
+    vectors
+        The eigenvectors ``(phi, delta, phi_dot, delta_dot)``, complex, shape
+        ``(n, 4, 4)`` (speed, entry, mode column), roll component 1.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> ms = mode_shapes(benchmark(), np.linspace(0.0, 10.0, 201))
+    >>> ms.vectors.shape
+    (201, 4, 4)
+    >>> ms.vectors[100, :, 0].round(3)  # the weave at 5 m/s
+    array([ 1.   +0.j   ,  1.278-0.225j, -0.775+4.465j,  0.016+5.881j])
+    """
 
     modes: TrackedModes
     """The tracked eigenvalues the vectors belong to."""
@@ -308,17 +409,43 @@ class ModeShapes(NamedTuple):
 
     @property
     def steer_roll_ratio(self) -> np.ndarray:
-        """``delta / phi`` of each mode [-], complex, shape ``(n, 4)``."""
+        """``delta / phi`` of each mode [-], complex, shape ``(n, 4)``.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> ms = mode_shapes(benchmark(), np.linspace(0.0, 10.0, 201))
+        >>> ms.steer_roll_ratio[100, :3].round(3)  # weave, weave, capsize at 5 m/s
+        array([1.278-0.225j, 1.278+0.225j, 0.428-0.j   ])
+        """
         return self.vectors[:, 1, :]
 
     @property
     def amplitude_ratio(self) -> np.ndarray:
-        """``|delta| / |phi|`` of each mode [-], shape ``(n, 4)``."""
+        """``|delta| / |phi|`` of each mode [-], shape ``(n, 4)``.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> ms = mode_shapes(benchmark(), np.linspace(0.0, 10.0, 201))
+        >>> ms.amplitude_ratio[100].round(3).tolist()  # weave, weave, capsize, caster at 5 m/s
+        [1.298, 1.298, 0.428, 437.717]
+        """
         return np.abs(self.steer_roll_ratio)
 
     @property
     def phase_deg(self) -> np.ndarray:
-        """Phase of the steer relative to the roll [deg], in (-180, 180]."""
+        """Phase of the steer relative to the roll [deg], in (-180, 180].
+
+        Positive where the steer leads the roll; shape ``(n, 4)``.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> ms = mode_shapes(benchmark(), np.linspace(0.0, 10.0, 201))
+        >>> ms.phase_deg[100, :2].round(1)  # the weave at 5 m/s; first column: steer lags by 10 deg
+        array([-10.,  10.])
+        """
         return np.degrees(np.angle(self.steer_roll_ratio))
 
 
@@ -338,6 +465,11 @@ def mode_shapes(p: BenchmarkParameters, speeds: ArrayLike) -> ModeShapes:
         The bicycle.
     speeds
         Strictly increasing speeds [m/s] (as for :func:`track_modes`).
+
+    Returns
+    -------
+    ModeShapes
+        The tracked modes and their eigenvectors, roll component 1.
 
     Examples
     --------

@@ -109,7 +109,7 @@ _Entries = list[float | complex | np.ndarray]
 class NonlinearWhipple:
     """The symbolic nonlinear model (the result of :func:`derive`).
 
-    Attributes
+    Parameters
     ----------
     q, u
         Plain SymPy symbols standing for the 8 coordinates and 6 speeds.
@@ -137,6 +137,14 @@ class NonlinearWhipple:
         the ground plane.
     seconds
         Wall-clock time of the derivation [s].
+
+    Examples
+    --------
+    >>> model = derive()  # cached: derived once per process
+    >>> model.q
+    (x, y, psi, phi, theta, thetaR, delta, thetaF)
+    >>> len(model.u), model.T, len(model.params)
+    (6, (T_phi, T_delta), 26)
     """
 
     q: tuple[sm.Symbol, ...]
@@ -274,6 +282,12 @@ def upright_mass_matrix() -> sm.Matrix:
     :func:`bikelib.symbolic.symbolic_matrices` by testing the difference with
     :func:`bikelib.symbolic.is_zero_trig`).
 
+    Returns
+    -------
+    sympy.Matrix
+        The 2x2 mass matrix of roll and steer [kg m^2], in the parameter
+        symbols.
+
     Examples
     --------
     >>> M = upright_mass_matrix()
@@ -297,7 +311,36 @@ def upright_mass_matrix() -> sm.Matrix:
 
 @dataclasses.dataclass(frozen=True)
 class NumericWhipple:
-    """Lambdified pieces of :class:`NonlinearWhipple` (see :func:`numeric_model`)."""
+    r"""Lambdified pieces of :class:`NonlinearWhipple` (see :func:`numeric_model`).
+
+    Every field but ``seconds`` is a function ``f(q, u, T, p)`` of the 8
+    coordinates, 6 speeds, 2 torques and 26 parameters that returns the
+    entries of the expression of the same name, flattened row by row.
+
+    Parameters
+    ----------
+    mass_matrix, forcing, constraint, constraint_rate
+        The entries of :math:`M_u` (36), :math:`F_u` (6), :math:`A` (18) and
+        :math:`\dot A u` (3).
+    holonomic, holonomic_dpitch
+        The height of the front contact point [m] and its derivative by the
+        pitch ``theta`` [m/rad].
+    contact_rates, speed, potential
+        ``(x', y')`` of the rear contact point [m/s], its forward speed
+        [m/s] and the potential energy of gravity [J].
+    seconds
+        Wall-clock time of the lambdification [s].
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> num = numeric_model()  # cached: lambdified once per process
+    >>> q, u, T, p = [0.0] * 8, [0.0] * 6, [0.0, 0.0], list(benchmark().to_dict().values())
+    >>> len(num.mass_matrix(q, u, T, p)), len(num.constraint(q, u, T, p))
+    (36, 18)
+    >>> round(float(num.potential(q, u, T, p)[0]), 4)  # upright [J]
+    794.1195
+    """
 
     mass_matrix: Callable[..., _Entries]
     forcing: Callable[..., _Entries]
@@ -628,6 +671,12 @@ def pitch_angle(p: BenchmarkParameters, roll: ArrayLike = 0.0, steer: ArrayLike 
         Roll and steer angles [rad], scalars or broadcastable arrays, each
         finite and inside (-pi/2, pi/2).
 
+    Returns
+    -------
+    numpy.ndarray
+        The pitch [rad], the broadcast shape of ``roll`` and ``steer`` (0-d
+        for two scalars).
+
     Raises
     ------
     ValueError
@@ -719,6 +768,19 @@ def _solve_pitch(pv: np.ndarray, phi: np.ndarray, delta: np.ndarray) -> np.ndarr
 def forward_speed(p: BenchmarkParameters, x: ArrayLike) -> np.ndarray:
     """Forward speed of the rear contact point [m/s] in states ``x`` (..., 11).
 
+    Parameters
+    ----------
+    p
+        The bicycle (bicycles broadcast with the states as in
+        :func:`state_derivative`).
+    x
+        States ``(11,)`` or ``(..., 11)``, as for :func:`state_derivative`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The forward speed [m/s], the batch shape of ``x`` (0-d for one state).
+
     Examples
     --------
     >>> from bikelib import benchmark
@@ -741,6 +803,19 @@ def energy(p: BenchmarkParameters, x: ArrayLike) -> np.ndarray:
     speeds solved from the constraints. The rolling constraints do no work,
     so without torques the energy is constant along a motion: a check of the
     equations independent of the linear benchmark.
+
+    Parameters
+    ----------
+    p
+        The bicycle (bicycles broadcast with the states as in
+        :func:`state_derivative`).
+    x
+        States ``(11,)`` or ``(..., 11)``, as for :func:`state_derivative`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The energy [J], the batch shape of ``x`` (0-d for one state).
 
     Examples
     --------
@@ -772,12 +847,27 @@ def initial_state(
     """A consistent state (11,) at forward speed ``v``: pitch solved, speeds rolling.
 
     The bicycle starts at the origin heading along x, with the given roll and
-    steer [rad] and their rates [rad/s]; the pitch solves the holonomic
-    constraint (:func:`pitch_angle`) and the rear wheel rate gives the rear
-    contact the forward speed ``v`` [m/s]. Every argument is one finite
-    number; ``|v|`` at most :data:`bikelib.validation.MAX_SPEED`, roll and
-    steer inside (-pi/2, pi/2) and on the ground together (see
-    :func:`pitch_angle`).
+    steer and their rates; the pitch solves the holonomic constraint
+    (:func:`pitch_angle`) and the rear wheel rate gives the rear contact the
+    forward speed ``v``. Every argument but ``p`` is one finite number.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed of the rear contact [m/s], ``|v|`` at most
+        :data:`bikelib.validation.MAX_SPEED`.
+    roll, steer
+        Roll and steer angles [rad], inside (-pi/2, pi/2) and on the ground
+        together (see :func:`pitch_angle`).
+    roll_rate, steer_rate
+        Roll and steer rates [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        The state, shape ``(11,)``: the entries :data:`STATE_NAMES`.
 
     Examples
     --------
@@ -887,7 +977,7 @@ def linearised_matrices(
 class Simulation:
     """A nonlinear simulation (the result of :func:`simulate`).
 
-    Attributes
+    Parameters
     ----------
     t
         Times [s], shape ``(n,)``.
@@ -902,6 +992,18 @@ class Simulation:
         Largest height of the front contact above or below the ground over
         the run [m]: the drift of the holonomic constraint, which the
         integration does not enforce.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> sim = simulate(benchmark(), 5.0, np.linspace(0.0, 1.0, 11), roll_rate=0.1)
+    >>> sim.t.shape, sim.x.shape, sim.fell
+    ((11,), (11, 11), False)
+    >>> round(float(sim.speed[0]), 6), bool(sim.max_ground_gap < 1e-9)
+    (5.0, True)
+    >>> slow = simulate(benchmark(), 2.0, np.linspace(0.0, 5.0, 6), roll_rate=0.1)
+    >>> slow.fell, slow.t.tolist()  # below the weave speed it falls, between 1 and 2 s
+    (True, [0.0, 1.0])
     """
 
     t: np.ndarray
@@ -912,12 +1014,28 @@ class Simulation:
 
     @property
     def roll(self) -> np.ndarray:
-        """Roll angle [rad], shape ``(n,)``."""
+        """Roll angle [rad], shape ``(n,)``.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> sim = simulate(benchmark(), 5.0, np.linspace(0.0, 1.0, 11), roll_rate=0.1)
+        >>> sim.roll[:5].round(4)  # the first 0.4 s after a push to the right
+        array([0.    , 0.0094, 0.0166, 0.0205, 0.0208])
+        """
         return self.x[:, STATE["phi"]]
 
     @property
     def steer(self) -> np.ndarray:
-        """Steer angle [rad], shape ``(n,)``."""
+        """Steer angle [rad], shape ``(n,)``.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> sim = simulate(benchmark(), 5.0, np.linspace(0.0, 1.0, 11), roll_rate=0.1)
+        >>> sim.steer[:5].round(4)  # the bicycle steers into the roll
+        array([0.    , 0.0057, 0.0145, 0.0208, 0.0229])
+        """
         return self.x[:, STATE["delta"]]
 
     @property
@@ -926,6 +1044,13 @@ class Simulation:
 
         ``[phi, delta, phi_dot, delta_dot]`` at every time, the shape of
         :func:`bikelib.modes.free_response`.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> sim = simulate(benchmark(), 5.0, np.linspace(0.0, 1.0, 11), roll_rate=0.1)
+        >>> sim.linear_state.shape, sim.linear_state[0].tolist()
+        ((11, 4), [0.0, 0.0, 0.1, 0.0])
         """
         return self.x[:, _LINEAR]
 
@@ -978,6 +1103,12 @@ def simulate(
         ``atol`` positive.
     max_steps
         Largest number of integration steps; more raise a ValueError.
+
+    Returns
+    -------
+    Simulation
+        The times, states and forward speeds of the run, up to the fall if
+        the bicycle fell.
 
     Raises
     ------

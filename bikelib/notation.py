@@ -32,7 +32,27 @@ __all__ = ["Symbol", "GROUPS", "symbols", "lookup", "latex_unit", "markdown_tabl
 
 @dataclass(frozen=True)
 class Symbol:
-    """One symbol of the book."""
+    """One symbol of the book.
+
+    Parameters
+    ----------
+    name
+        Its name in ``bikelib``.
+    symbol
+        Its LaTeX, without dollars.
+    unit
+        Its SI unit, ``"-"`` or ``"mixed"``.
+    description
+        What it means.
+    group
+        The key of its group in :data:`GROUPS`.
+
+    Examples
+    --------
+    >>> s = lookup("v")
+    >>> s.symbol, s.unit, s.group
+    ('v', 'm/s', 'model')
+    """
 
     name: str
     """Its name in ``bikelib`` (attribute, dict key, state or input label)."""
@@ -182,6 +202,11 @@ def symbols(group: str | None = None) -> tuple[Symbol, ...]:
     group
         A key of :data:`GROUPS`, or ``None`` for every symbol.
 
+    Returns
+    -------
+    tuple of Symbol
+        The symbols, in the order of the notation page.
+
     Raises
     ------
     ValueError
@@ -203,6 +228,17 @@ def symbols(group: str | None = None) -> tuple[Symbol, ...]:
 
 def lookup(name: str) -> Symbol:
     """The symbol named ``name`` in bikelib.
+
+    Parameters
+    ----------
+    name
+        A parameter's, quantity's, state's or other symbol's name in
+        ``bikelib`` (e.g. ``"lam"``, ``"mu"``, ``"T_delta"``).
+
+    Returns
+    -------
+    Symbol
+        Its symbol, unit, description and group.
 
     Raises
     ------
@@ -229,6 +265,19 @@ def latex_unit(unit: str) -> str:
 
     ``"-"`` (dimensionless) and ``"mixed"`` are returned as words.
 
+    Parameters
+    ----------
+    unit
+        A unit as written in :class:`Symbol` (``"kg m^2"``, ``"1/s"``,
+        ``"-"``, ``"mixed"``).
+
+    Returns
+    -------
+    str
+        The LaTeX (without dollars), or ``"dimensionless"`` or ``"mixed"``.
+
+    Examples
+    --------
     >>> latex_unit("kg m^2"), latex_unit("1/(N m)^2"), latex_unit("-")
     ('\\mathrm{kg\\,m^{2}}', '\\mathrm{1/(N\\,m)^{2}}', 'dimensionless')
     """
@@ -242,6 +291,22 @@ def latex_unit(unit: str) -> str:
 
 def markdown_table(group: str) -> str:
     """One group of symbols as a MyST (Markdown) table: symbol, name, unit, meaning.
+
+    Parameters
+    ----------
+    group
+        A key of :data:`GROUPS`.
+
+    Returns
+    -------
+    str
+        The table: a header row, a separator row and one row per symbol,
+        symbols and units as inline math.
+
+    Raises
+    ------
+    ValueError
+        If ``group`` is not a key of :data:`GROUPS`.
 
     Examples
     --------

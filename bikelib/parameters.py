@@ -215,6 +215,16 @@ class BenchmarkParameters:
         body
             One of ``"R"``, ``"B"``, ``"H"``, ``"F"``.
 
+        Returns
+        -------
+        tuple of float
+            The three principal moments, smallest first [kg m^2].
+
+        Raises
+        ------
+        ValueError
+            If ``body`` is not one of the four.
+
         Examples
         --------
         >>> [round(i, 6) for i in benchmark().principal_moments("B")]
@@ -229,6 +239,25 @@ class BenchmarkParameters:
         """A batch of bicycles: this one with some parameters replaced by arrays.
 
         Every bicycle of the batch is held to the rules of a single bicycle.
+
+        Parameters
+        ----------
+        **values
+            Parameter names with their values, numbers or arrays in the
+            parameter's SI unit, which broadcast together; the other
+            parameters keep this bicycle's values.
+
+        Returns
+        -------
+        ParameterBatch
+            Of the broadcast shape of the values, with this bicycle's
+            ``triangle_tolerance``.
+
+        Raises
+        ------
+        ValueError
+            If a name is not a parameter, or a bicycle of the batch is not
+            physical (:func:`check_physical`).
 
         Examples
         --------
@@ -252,6 +281,23 @@ class BenchmarkParameters:
     def unit(cls, name: str) -> str:
         """SI unit of a parameter, e.g. ``"kg m^2"``.
 
+        Parameters
+        ----------
+        name
+            A parameter name, one of :data:`PARAMETER_NAMES`.
+
+        Returns
+        -------
+        str
+            The unit as plain text (``"m"``, ``"rad"``, ``"m/s^2"``, ...).
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a benchmark parameter.
+
+        Examples
+        --------
         >>> BenchmarkParameters.unit("IBxz")
         'kg m^2'
         """
@@ -261,6 +307,23 @@ class BenchmarkParameters:
     def symbol(cls, name: str) -> str:
         r"""LaTeX symbol of a parameter.
 
+        Parameters
+        ----------
+        name
+            A parameter name, one of :data:`PARAMETER_NAMES`.
+
+        Returns
+        -------
+        str
+            The symbol in LaTeX, without dollars (``"I_{Bxz}"``).
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a benchmark parameter.
+
+        Examples
+        --------
         >>> BenchmarkParameters.symbol("lam")
         '\\lambda'
         """
@@ -270,8 +333,29 @@ class BenchmarkParameters:
     def description(cls, name: str) -> str:
         """Plain-language description of a parameter.
 
+        Parameters
+        ----------
+        name
+            A parameter name, one of :data:`PARAMETER_NAMES`.
+
+        Returns
+        -------
+        str
+            The description, lower case, without its unit.
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a benchmark parameter.
+
+        Examples
+        --------
         >>> BenchmarkParameters.description("c")
         'trail'
+        >>> BenchmarkParameters.description("v")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: name = 'v': not a benchmark parameter; expected one of w, c, lam, g, rR, ...
         """
         return cls._meta(name)["description"]
 
@@ -288,6 +372,25 @@ class BenchmarkParameters:
         keys that BicycleParameters adds (``IRzz``, ``IFzz``, ``yB``, ``yH``,
         ``v``) are refused too, with a pointer to
         ``bikelib.io.from_bicycleparameters``, which checks them.
+
+        Parameters
+        ----------
+        values
+            The 26 parameters by name [SI units].
+        triangle_tolerance
+            Keyword only, as for :class:`BenchmarkParameters`.
+
+        Returns
+        -------
+        BenchmarkParameters
+            The bicycle, validated.
+
+        Raises
+        ------
+        TypeError
+            If ``values`` is not a mapping, or a value not a real number.
+        ValueError
+            If a key is unknown or missing, or the bicycle is not physical.
 
         Examples
         --------
@@ -333,6 +436,14 @@ class BenchmarkParameters:
     def to_dict(self) -> dict[str, float]:
         """The 26 parameters as a plain dict, in the benchmark's order.
 
+        Returns
+        -------
+        dict
+            Parameter name to value, floats [SI units]; ``triangle_tolerance``
+            is not among them.
+
+        Examples
+        --------
         >>> list(benchmark().to_dict())[:4]
         ['w', 'c', 'lam', 'g']
         """
@@ -345,8 +456,29 @@ class BenchmarkParameters:
         ``nominal_value`` (``uncertainties`` floats), whose nominal value is
         used.
 
+        Parameters
+        ----------
+        **changes
+            Parameter names with their new values [SI units].
+
+        Returns
+        -------
+        BenchmarkParameters
+            The new bicycle (with this one's ``triangle_tolerance``).
+
+        Raises
+        ------
+        ValueError
+            If a name is not a parameter, or the new bicycle is not physical.
+
+        Examples
+        --------
         >>> benchmark().replace(c=0.1).c
         0.1
+        >>> benchmark().replace(mb=50.0)
+        Traceback (most recent call last):
+        ...
+        ValueError: unknown parameter(s) 'mb' (did you mean 'mB'?); expected some of w, c, lam, g, rR, mR, IRxx, IRyy, xB, zB, mB, IBxx, IByy, IBzz, IBxz, xH, zH, mH, IHxx, IHyy, IHzz, IHxz, rF, mF, IFxx, IFyy
         """
         unknown = _unknown_names(changes)
         if unknown:
@@ -408,6 +540,12 @@ def principal_moments(values: Mapping[str, ArrayLike], body: str) -> np.ndarray:
         Parameter name to value or array (a bicycle's ``to_dict()``, or a batch).
     body
         One of ``"R"``, ``"B"``, ``"H"``, ``"F"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``S + (3,)`` for values of broadcast shape ``S``: the three
+        principal moments, smallest first [kg m^2].
 
     Examples
     --------
@@ -671,7 +809,20 @@ class ParameterBatch:
         raise AttributeError("a ParameterBatch is immutable")
 
     def to_dict(self) -> dict[str, np.ndarray]:
-        """The 26 parameters as arrays of shape ``shape``, in the benchmark's order."""
+        """The 26 parameters as arrays of shape ``shape``, in the benchmark's order.
+
+        Returns
+        -------
+        dict
+            Parameter name to a float array of shape ``shape`` [SI units] (a
+            new dict; the arrays are the batch's own, broadcast views).
+
+        Examples
+        --------
+        >>> d = benchmark().vary(c=[0.06, 0.08]).to_dict()
+        >>> len(d), d["c"].tolist(), d["w"].tolist()
+        (26, [0.06, 0.08], [1.02, 1.02])
+        """
         return dict(self._values)
 
     def __repr__(self) -> str:
@@ -693,6 +844,21 @@ def check_bicycle(p: object, name: str = "p") -> None:
     The numeric functions take a :class:`BenchmarkParameters` or a
     :class:`ParameterBatch`; a plain dict is refused with the way to make one.
 
+    Parameters
+    ----------
+    p
+        The object to check.
+    name
+        The argument's name, for the message.
+
+    Raises
+    ------
+    TypeError
+        If ``p`` is neither a :class:`BenchmarkParameters` nor a
+        :class:`ParameterBatch`.
+
+    Examples
+    --------
     >>> check_bicycle(benchmark())
     >>> check_bicycle({"w": 1.02})
     Traceback (most recent call last):
@@ -709,6 +875,11 @@ def check_bicycle(p: object, name: str = "p") -> None:
 
 def benchmark() -> BenchmarkParameters:
     """The benchmark bicycle of Meijaard et al. (2007), Table 1 (thesis Table 1).
+
+    Returns
+    -------
+    BenchmarkParameters
+        The 26 parameters of the benchmark [SI units].
 
     Examples
     --------
@@ -766,6 +937,11 @@ def two_mass_skate() -> BenchmarkParameters:
 
     With the benchmark's equations (Meijaard et al. 2007) it is self-stable
     at every speed above 2.841 m/s (:func:`bikelib.stable_speeds.stable_speed_range`).
+
+    Returns
+    -------
+    BenchmarkParameters
+        The 26 parameters of the theoretical TMS [SI units].
 
     Examples
     --------

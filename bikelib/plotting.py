@@ -93,6 +93,16 @@ SPEED_STYLES: dict[str, dict[str, str]] = {
 def style() -> Iterator[None]:
     """Apply the book style inside a ``with`` block only.
 
+    The rcParams of :data:`STYLE` hold inside the block; matplotlib's own
+    settings are restored when it ends (also on an error).
+
+    Yields
+    ------
+    None
+        Nothing: the style is the effect, for the duration of the block.
+
+    Examples
+    --------
     >>> import matplotlib as mpl
     >>> before = mpl.rcParams["axes.grid"]
     >>> with style():
@@ -134,6 +144,8 @@ def top_view(ax: Axes) -> Axes:
     matplotlib.axes.Axes
         The same axes, y inverted once (calling it twice keeps y down).
 
+    Examples
+    --------
     >>> from matplotlib.figure import Figure
     >>> ax = top_view(top_view(Figure().add_subplot()))
     >>> bool(ax.yaxis_inverted())
@@ -200,6 +212,17 @@ def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool 
     Returns
     -------
     matplotlib.axes.Axes
+        The axes drawn into, at equal scale in x and height [m], with a
+        legend of the steer axis and the two frames.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikelib import benchmark
+    >>> ax = draw_bicycle(benchmark())
+    >>> ax.get_legend_handles_labels()[1], float(ax.get_aspect())
+    (['steer axis', 'front frame H', 'rear frame B'], 1.0)
+    >>> plt.close(ax.figure)
     """
     from matplotlib.patches import Arc, Circle
 
@@ -305,6 +328,8 @@ def plot_manoeuvre(
     >>> axes = plot_manoeuvre(t, x, np.zeros(t.size), 5.0, label="5 m/s")
     >>> bool(axes[3].yaxis_inverted()), len(axes[0].figure.legends), axes[0].get_legend()
     (True, 1, None)
+    >>> import matplotlib.pyplot as plt
+    >>> plt.close(axes[0].figure)
     """
     from .simulation import PATH_STATE
 
@@ -368,6 +393,24 @@ def plot_eigenvalues_vs_speed(
     Returns
     -------
     matplotlib.axes.Axes
+        The axes drawn into, over the speeds of ``modes``.
+
+    Raises
+    ------
+    ValueError
+        If ``part`` is neither ``"real"`` nor ``"imag"``.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikelib import benchmark, stable_speed_range
+    >>> from bikelib.modes import track_modes
+    >>> p = benchmark()
+    >>> modes = track_modes(p, np.linspace(0.0, 10.0, 51))
+    >>> ax = plot_eigenvalues_vs_speed(modes, "real", stable_speed_range(p))
+    >>> ax.get_legend_handles_labels()[1], ax.get_xlim()
+    (['weave', 'capsize', 'caster', 'self-stable'], (np.float64(0.0), np.float64(10.0)))
+    >>> plt.close(ax.figure)
     """
     from .modes import MODE_LABELS
 
@@ -429,6 +472,19 @@ def plot_stability_map(
     Returns
     -------
     matplotlib.axes.Axes
+        The axes drawn into; the colour bar is a new axes of the same figure.
+
+    Examples
+    --------
+    A made-up map, stable above the speed ``5 * value``:
+
+    >>> import matplotlib.pyplot as plt
+    >>> speeds, values = np.linspace(0.0, 10.0, 21), np.linspace(0.5, 1.5, 5)
+    >>> max_real = np.subtract.outer(values, speeds / 5.0)
+    >>> ax = plot_stability_map(speeds, values, max_real, "value [-]")
+    >>> ax.get_ylabel(), ax.get_legend_handles_labels()[1], len(ax.figure.axes)
+    ('value [-]', ['zero contour'], 2)
+    >>> plt.close(ax.figure)
     """
     from matplotlib.colors import FuncNorm
 
@@ -485,6 +541,16 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes
     Returns
     -------
     matplotlib.axes.Axes
+        The axes drawn into, at equal scale, with a legend of the roll and
+        of each mode's steer.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plot_mode_shapes({"weave, 5 m/s": 0.5 + 0.8j, "capsize": 0.1})
+    >>> [text.get_text().rsplit("$, ")[-1] for text in ax.get_legend().get_texts()[1:]]
+    ['weave, 5 m/s', 'capsize']
+    >>> plt.close(ax.figure)
     """
     from matplotlib.lines import Line2D
 
@@ -554,7 +620,18 @@ def draw_pose(
 
     Returns
     -------
-    The two axes.
+    sequence of matplotlib.axes.Axes
+        ``axes`` itself; the top view is a :func:`top_view` (y down the page).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikelib import benchmark
+    >>> fig, axes = plt.subplots(1, 2)
+    >>> rear, top = draw_pose(benchmark(), 0.1, 0.2, axes)
+    >>> rear.get_title(), top.get_title(), bool(top.yaxis_inverted())
+    ('from behind: roll', 'from above: steer', True)
+    >>> plt.close(fig)
     """
     rear, top = axes
     for ax in axes:
@@ -622,6 +699,19 @@ def animate_motion(
     -------
     matplotlib.animation.FuncAnimation
         Embed it with :func:`animation_html` for a page without a kernel.
+
+    Raises
+    ------
+    ValueError
+        If ``t``, ``phi`` and ``delta`` differ in length.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> t = np.linspace(0.0, 0.2, 3)
+    >>> anim = animate_motion(benchmark(), t, 0.1 * t, 0.2 * t, figsize=(3.5, 1.5), dpi=50)
+    >>> animation_html(anim).count("data:image/png")  # one frame per time
+    3
     """
     if not (len(t) == len(phi) == len(delta)):
         raise ValueError(
@@ -677,6 +767,15 @@ def animation_html(anim: Animation, **options: Any) -> str:
     -------
     str
         HTML with the frames embedded.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> t = np.linspace(0.0, 0.1, 2)
+    >>> anim = animate_motion(benchmark(), t, 0.1 * t, 0.2 * t, figsize=(3.5, 1.5), dpi=50)
+    >>> html = animation_html(anim, default_mode="loop")
+    >>> "font-awesome" in html, "&#x25B6;" in html  # no icon font, plain triangles
+    (False, True)
     """
     import re
 
@@ -768,6 +867,8 @@ def draw_coordinates(
     >>> axes = draw_coordinates(benchmark())
     >>> [ax.get_title() for ax in axes], float(axes[0].figure.get_figwidth())
     (['side view', 'from behind', 'from above'], 7.0)
+    >>> import matplotlib.pyplot as plt
+    >>> plt.close(axes[0].figure)
     """
     import matplotlib.pyplot as plt
 
@@ -945,7 +1046,30 @@ class EigenvalueExplorerFigure:
     def update(
         self, modes: TrackedModes, stable: tuple[float, float] | None, v: float, title: str = ""
     ) -> None:
-        """Show new tracked modes, stable band ``(v_weave, v_capsize)`` or ``None``, speed, title."""
+        """Show new tracked modes, stable band, speed and title, redrawing only the data.
+
+        Parameters
+        ----------
+        modes
+            A :class:`bikelib.modes.TrackedModes` over the same speeds as
+            the first picture's or others (the x limits stay).
+        stable
+            ``(v_weave, v_capsize)`` [m/s] to shade, or ``None`` for no band.
+        v
+            The speed to mark [m/s].
+        title
+            The figure's title.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> from bikelib.modes import track_modes
+        >>> modes = track_modes(benchmark(), np.linspace(0.0, 10.0, 21))
+        >>> view = EigenvalueExplorerFigure(modes, (4.0, 6.0), 5.0, "before")
+        >>> view.update(modes, None, 3.0, "no band")
+        >>> view.band.get_width(), view.figure.texts[0].get_text()
+        (0.0, 'no band')
+        """
         im = np.abs(modes.eigenvalues.imag)
         re = modes.eigenvalues.real
         for part, values in (("real", re), ("imag", im)):
@@ -963,7 +1087,21 @@ class EigenvalueExplorerFigure:
         self._title.set_text(title)
 
     def png(self) -> bytes:
-        """The figure rendered as PNG (what a notebook displays)."""
+        """The figure rendered as PNG (what a notebook displays).
+
+        Returns
+        -------
+        bytes
+            The PNG file's content, at the figure's dpi.
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> from bikelib.modes import track_modes
+        >>> view = EigenvalueExplorerFigure(track_modes(benchmark(), [0.0, 5.0]), None, 5.0)
+        >>> view.png()[:4]
+        b'\\x89PNG'
+        """
         import io
 
         buffer = io.BytesIO()
@@ -971,7 +1109,22 @@ class EigenvalueExplorerFigure:
         return buffer.getvalue()
 
     def svg(self) -> str:
-        """The figure rendered as SVG with real text (what the static page shows)."""
+        """The figure rendered as SVG with real text (what the static page shows).
+
+        Returns
+        -------
+        str
+            The SVG document, drawn in the book style (text as ``<text>``).
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> from bikelib.modes import track_modes
+        >>> view = EigenvalueExplorerFigure(track_modes(benchmark(), [0.0, 5.0]), None, 5.0)
+        >>> svg = view.svg()
+        >>> svg.lstrip().startswith("<?xml"), "<text" in svg
+        (True, True)
+        """
         import io
 
         buffer = io.StringIO()

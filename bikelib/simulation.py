@@ -137,8 +137,22 @@ def smooth_step(t: ArrayLike, t_start: float, duration: float) -> np.ndarray:
 
     :math:`10\tau^3 - 15\tau^4 + 6\tau^5` with
     :math:`\tau = (t - t_\mathrm{start})/\mathrm{duration}` clipped to [0, 1]:
-    the shape of a reference lane change or change of heading. ``t`` and
-    the times in [s].
+    the shape of a reference lane change or change of heading.
+
+    Parameters
+    ----------
+    t
+        Times [s], finite, of any shape.
+    t_start
+        Time where the step starts [s], one finite number.
+    duration
+        Duration of the step [s], positive and finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        The step [-] at each time, the shape of ``t``: 0 until ``t_start``,
+        1 from ``t_start + duration`` on.
 
     Examples
     --------
@@ -177,16 +191,22 @@ def simulate(
     reference
         Reference states ``r(t)``, shape ``(len(t), k)`` (default zero), finite.
 
-    Every array must be finite; a closed loop whose states overflow (an
-    unstable one over a long time) raises a ValueError instead of
-    returning ``inf`` or ``nan``.
-
     Returns
     -------
     x : numpy.ndarray
         States ``(len(t), k)``.
     u : numpy.ndarray
         Inputs ``(len(t), m)`` [N m].
+
+    Raises
+    ------
+    ValueError
+        If an array is not finite or has the wrong shape, or ``t`` is not as
+        above. Every array must be finite: a closed loop whose states
+        overflow (an unstable one over a long time) raises a ValueError
+        instead of returning ``inf`` or ``nan``.
+    TypeError
+        If an array does not hold real numbers.
 
     Examples
     --------
@@ -237,15 +257,40 @@ def path_lqr(
 ) -> np.ndarray:
     """LQR steer-torque gains of the path model (batched over speed).
 
-    Weights by Bryson's rule from ``maxima`` (default :data:`MAXIMA`; keys
-    are state names, missing ones take the default; values positive,
-    ``inf`` for no weight) and ``torque_max`` [N m], positive and finite.
-    Returns ``(n, 1, k)`` gains (``(1, k)`` for a scalar speed) for
-    ``u = -K (x - r)``.
+    Weights by Bryson's rule from ``maxima`` and ``torque_max``. At ``v = 0``
+    the heading and the lateral position cannot be steered (the path is
+    uncontrollable at rest), so a zero speed is refused; so is any speed
+    where no stabilising LQR exists, naming it.
 
-    At ``v = 0`` the heading and the lateral position cannot be steered
-    (the path is uncontrollable at rest), so a zero speed is refused; so is
-    any speed where no stabilising LQR exists, naming it.
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], nonzero, scalar or 1-D array of ``n`` speeds.
+    lateral
+        Include the lateral position ``y`` (``k = 6`` states, as
+        :func:`path_matrices`); ``False`` gives ``k = 5``, up to the heading.
+    maxima
+        Largest acceptable values of the states (default :data:`MAXIMA`; keys
+        are state names, missing ones take the default; values positive,
+        ``inf`` for no weight) [the states' units].
+    torque_max
+        Largest acceptable steer torque [N m], positive and finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        Gains ``(n, 1, k)`` (``(1, k)`` for a scalar speed) for the steer
+        torque ``u = -K (x - r)`` [N m].
+
+    Raises
+    ------
+    ValueError
+        For a zero speed, a key of ``maxima`` that is no state, a value that
+        is not positive, or a speed without a stabilising LQR (naming it).
+    TypeError
+        If ``maxima`` is not a dict of numbers or ``lateral`` not a bool.
 
     Examples
     --------
@@ -360,18 +405,42 @@ def lane_change(
 
     The reference lateral position is a :func:`smooth_step` from 0 to
     ``width`` between 1 s and ``1 + duration`` [s]; the controller is
-    ``K`` (default :func:`path_lqr` at ``v``), simulated at times
-    ``0, dt, ..., t_end`` [s]. Every argument is one finite number (``v``
-    nonzero for the default controller, ``duration``, ``t_end`` and ``dt``
-    positive with ``dt < t_end`` and at most
-    :data:`bikelib.validation.MAX_SAMPLES` steps); otherwise a ValueError or
-    TypeError names it.
+    ``K``, simulated at times ``0, dt, ..., t_end`` [s].
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], one finite number (nonzero for the default
+        controller).
+    width
+        Lateral displacement of the path [m], to the right for a positive one.
+    duration
+        Duration of the lane change [s], positive.
+    t_end
+        End of the simulation [s], positive.
+    K
+        Steer-torque gains for ``u = -K (x - r)``, shape ``(1, 6)`` or
+        ``(6,)``, or ``(1, 5)`` or ``(5,)`` without a gain on the lateral
+        position; default :func:`path_lqr` at ``v``.
+    dt
+        Time step [s], positive, with ``dt < t_end`` and at most
+        :data:`bikelib.validation.MAX_SAMPLES` steps.
 
     Returns
     -------
     t, x, u, y_ref : numpy.ndarray
         Times [s], states ``(len(t), 6)``, steer torque [N m] and the
         reference lateral position [m].
+
+    Raises
+    ------
+    ValueError
+        If a number is not finite or out of its range, or ``K`` has another
+        shape, naming it.
+    TypeError
+        If an argument is not of the right kind, naming it.
 
     Examples
     --------
@@ -401,6 +470,22 @@ def turn(
     The reference heading is a :func:`smooth_step` over ``duration`` [s]
     starting at 1 s; the controller (default :func:`path_lqr` without the
     lateral position) does not try to hold a lateral position.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], as for :func:`lane_change`.
+    heading
+        The new heading [rad], to the right for a positive one.
+    duration
+        Duration of the turn [s], positive.
+    t_end, dt
+        End of the simulation and time step [s], as for :func:`lane_change`.
+    K
+        Steer-torque gains, as for :func:`lane_change`; default
+        :func:`path_lqr` at ``v`` with ``lateral=False``.
 
     Returns
     -------
@@ -436,6 +521,20 @@ def push_recovery(
     :math:`\dot q = M^{-1}(J, 0)` at zero angles (a positive ``J`` rolls the
     bicycle to the right). The controller is ``K`` (default
     :func:`path_lqr`, which also brings the bicycle back to its path).
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    v
+        Forward speed [m/s], as for :func:`lane_change`.
+    impulse
+        The roll-torque impulse ``J`` of the push [N m s], one finite number.
+    t_end, dt
+        End of the simulation and time step [s], as for :func:`lane_change`.
+    K
+        Steer-torque gains, as for :func:`lane_change` (default
+        :func:`path_lqr` at ``v``).
 
     Returns
     -------

@@ -40,7 +40,24 @@ __all__ = [
 
 
 class StableSpeedRange(NamedTuple):
-    """An interval of forward speed [m/s] in which the bicycle is self-stable."""
+    """An interval of forward speed [m/s] in which the bicycle is self-stable.
+
+    Parameters
+    ----------
+    v_weave
+        The lower bound [m/s].
+    v_capsize
+        The upper bound [m/s], ``inf`` if there is none.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> r = stable_speed_range(benchmark())
+    >>> round(r.v_weave, 4), round(r.v_capsize, 4)
+    (4.2924, 6.0243)
+    >>> StableSpeedRange(2.0, float("inf"))
+    StableSpeedRange(v_weave=2.0, v_capsize=inf)
+    """
 
     v_weave: float
     """The lower bound [m/s], where the weave mode becomes stable (a Hopf bifurcation)."""
@@ -244,6 +261,11 @@ def stable_speed_intervals(p: BenchmarkParameters) -> list[StableSpeedRange]:
     (:func:`hurwitz_polynomials`), not read off a speed grid. Between
     consecutive roots the stability is decided at one interior speed.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+
     Returns
     -------
     list of StableSpeedRange
@@ -273,6 +295,20 @@ def stable_intervals_of_matrices(
     :func:`bikelib.model.canonical_matrices`, such as the thesis' misprinted
     ones.
 
+    Parameters
+    ----------
+    M, C1, K0, K2
+        The 2x2 matrices of ``M q'' + v C1 q' + (g K0 + v^2 K2) q = f``, as
+        :func:`bikelib.model.canonical_matrices` gives them [kg m^2, kg m,
+        kg m, kg].
+    g
+        Gravitational acceleration [m/s^2].
+
+    Returns
+    -------
+    list of StableSpeedRange
+        As :func:`stable_speed_intervals`.
+
     Examples
     --------
     >>> from bikelib import benchmark, canonical_matrices
@@ -288,10 +324,18 @@ def stable_intervals_of_matrices(
 def stable_speed_range(p: BenchmarkParameters) -> StableSpeedRange | None:
     """The self-stable speed range ``(v_weave, v_capsize)`` [m/s], exactly.
 
-    Returns the lowest interval of :func:`stable_speed_intervals` (for the
-    bicycles of this book there is one), or ``None`` if the bicycle has no
-    self-stable speed at all. ``v_capsize`` is ``inf`` if the bicycle is
-    stable at every speed above ``v_weave``.
+    Parameters
+    ----------
+    p
+        The bicycle.
+
+    Returns
+    -------
+    StableSpeedRange or None
+        The lowest interval of :func:`stable_speed_intervals` (for the
+        bicycles of this book there is one), or ``None`` if the bicycle has
+        no self-stable speed at all. ``v_capsize`` is ``inf`` if the bicycle
+        is stable at every speed above ``v_weave``.
 
     Examples
     --------
@@ -391,10 +435,21 @@ def stability_map(p: BenchmarkParameters, speeds: ArrayLike, name: str, values: 
     Negative means self-stable. One batched eigenvalue computation of
     ``len(values) * len(speeds)`` state matrices.
 
+    Parameters
+    ----------
+    p
+        The bicycle whose parameter ``name`` is varied.
+    speeds
+        Forward speeds [m/s], 1-D.
+    name
+        A parameter name, e.g. ``"mB"``.
+    values
+        The values of the parameter, in its unit, 1-D.
+
     Returns
     -------
     numpy.ndarray
-        Shape ``(len(values), len(speeds))``.
+        Shape ``(len(values), len(speeds))`` [1/s].
 
     Examples
     --------

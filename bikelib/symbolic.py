@@ -52,6 +52,14 @@ def parameter_symbols() -> types.SimpleNamespace:
     symbols stand for a bicycle whose wheels have mass and radius, although
     numbers may make a wheel a skate, :data:`bikelib.parameters.NONNEGATIVE_NAMES`).
 
+    Returns
+    -------
+    types.SimpleNamespace
+        One :class:`sympy.Symbol` per name of
+        :data:`~bikelib.parameters.PARAMETER_NAMES`, as an attribute.
+
+    Examples
+    --------
     >>> p = parameter_symbols()
     >>> sm.latex(p.IBxz), p.mB.is_positive
     ('I_{Bxz}', True)
@@ -76,6 +84,12 @@ def symbolic_quantities(p: types.SimpleNamespace | None = None) -> dict[str, sm.
     p
         A namespace of symbols (default :func:`parameter_symbols`).
 
+    Returns
+    -------
+    dict
+        ``{name: expression}`` of the 21 quantities of
+        ``bikelib.model.QUANTITY_NAMES``, in the parameter symbols.
+
     Examples
     --------
     >>> q = symbolic_quantities()
@@ -92,6 +106,19 @@ def symbolic_matrices(p: types.SimpleNamespace | None = None) -> dict[str, sm.Ma
     Unsimplified: they are exactly the expressions that
     :func:`bikelib.model.canonical_matrices` evaluates with floats.
 
+    Parameters
+    ----------
+    p
+        A namespace of symbols (default :func:`parameter_symbols`).
+
+    Returns
+    -------
+    dict
+        ``{"M": M, "C1": C1, "K0": K0, "K2": K2}``, each a 2x2
+        :class:`sympy.Matrix` in the symbols of ``p``.
+
+    Examples
+    --------
     >>> K2 = symbolic_matrices()["K2"]
     >>> K2[0, 0], K2[1, 0]
     (0, 0)
@@ -106,6 +133,20 @@ def exact_benchmark_values(p: types.SimpleNamespace | None = None) -> dict[sm.Sy
     Decimal values become exact rationals and ``lam`` becomes ``pi/10``,
     so that sines and cosines stay exact.
 
+    Parameters
+    ----------
+    p
+        The namespace of symbols to substitute for (default
+        :func:`parameter_symbols`).
+
+    Returns
+    -------
+    dict
+        ``{symbol: value}`` for the 26 parameters: SymPy rationals, and
+        ``pi/10`` for ``lam``.
+
+    Examples
+    --------
     >>> s = exact_benchmark_values()
     >>> s[parameter_symbols().lam], s[parameter_symbols().IHxx]
     (pi/10, 1473/25000)
@@ -120,6 +161,14 @@ def exact_benchmark_values(p: types.SimpleNamespace | None = None) -> dict[sm.Sy
 def quantity_symbols() -> dict[str, sm.Symbol]:
     r"""One real SymPy symbol per intermediate quantity, printing as its LaTeX.
 
+    Returns
+    -------
+    dict
+        ``{name: symbol}`` for the names of ``bikelib.model.QUANTITY_NAMES``,
+        the LaTeX of :data:`QUANTITY_LATEX`.
+
+    Examples
+    --------
     >>> sm.latex(quantity_symbols()["IAlz"])
     'I_{A\\lambda z}'
     """
@@ -135,6 +184,19 @@ def quantity_definitions(p: types.SimpleNamespace | None = None) -> dict[str, sm
     evaluated with every other quantity replaced by its symbol (the
     ``overrides`` of that function), so no formula is written twice.
 
+    Parameters
+    ----------
+    p
+        A namespace of symbols (default :func:`parameter_symbols`).
+
+    Returns
+    -------
+    dict
+        ``{name: expression}`` of the 21 quantities, in the symbols of ``p``
+        and of :func:`quantity_symbols`.
+
+    Examples
+    --------
     >>> d = quantity_definitions()
     >>> d["xA"]
     (m_F*w + m_H*x_H)/m_A
@@ -159,6 +221,20 @@ def _symbol_overrides() -> dict[str, Override]:
 def matrices_in_quantities(p: types.SimpleNamespace | None = None) -> dict[str, sm.Matrix]:
     r"""``M, C1, K0, K2`` in terms of the intermediate quantities' symbols.
 
+    Parameters
+    ----------
+    p
+        A namespace of symbols (default :func:`parameter_symbols`).
+
+    Returns
+    -------
+    dict
+        ``{"M": M, "C1": C1, "K0": K0, "K2": K2}``, 2x2 :class:`sympy.Matrix`
+        in the symbols of :func:`quantity_symbols` and of the parameters of
+        ``p`` outside the quantities (``w``, ``lam``).
+
+    Examples
+    --------
     >>> matrices_in_quantities()["K0"][0, 0]
     m_T*z_T
     """
@@ -179,6 +255,18 @@ def exact_matrices(digits: int = 30) -> dict[str, sm.Matrix]:
     ----------
     digits
         Significant digits, at least 15.
+
+    Returns
+    -------
+    dict
+        ``{"M": M, "C1": C1, "K0": K0, "K2": K2}``, 2x2 :class:`sympy.Matrix`
+        of :class:`sympy.Float` (units as in
+        :func:`bikelib.model.canonical_matrices`).
+
+    Raises
+    ------
+    ValueError
+        If ``digits`` is not an integer of at least 15.
 
     Examples
     --------
@@ -214,8 +302,21 @@ def is_zero_trig(expr: sm.Expr | float) -> bool:
     :math:`r_0 = r_1 = 0`. Deterministic, unlike :func:`sympy.simplify`,
     whose result and run time depend on its heuristics.
 
-    Raises ``ValueError`` for other functions (a square root of a symbol, a
-    sine of a product of symbols, ...), where the test would not be exact.
+    Parameters
+    ----------
+    expr
+        A SymPy expression (or a number).
+
+    Returns
+    -------
+    bool
+        Whether ``expr`` is zero for all values of its symbols.
+
+    Raises
+    ------
+    ValueError
+        For other functions (a square root of a symbol, a sine of a product
+        of symbols, ...), where the test would not be exact.
 
     Examples
     --------
@@ -224,6 +325,10 @@ def is_zero_trig(expr: sm.Expr | float) -> bool:
     (True, False)
     >>> is_zero_trig(sm.tan(x) * sm.cos(x) - sm.sin(x)), is_zero_trig(sm.cos(x + y) - sm.cos(x))
     (True, False)
+    >>> is_zero_trig(sm.sqrt(x))
+    Traceback (most recent call last):
+    ...
+    ValueError: expr = sqrt(x): not a rational function of symbols and their sines and cosines
     """
     expr = sm.sympify(expr)
     if expr == 0:
@@ -256,6 +361,25 @@ def is_symmetric(matrix: sm.Matrix) -> bool:
     the benchmark; one exact nonzero value at the benchmark proves the
     matrix is not symmetric.
 
+    Parameters
+    ----------
+    matrix
+        A square SymPy matrix in the parameter symbols (of
+        :func:`parameter_symbols`, whose benchmark values decide a nonzero
+        difference).
+
+    Returns
+    -------
+    bool
+        Whether ``matrix`` equals its transpose for all parameter values.
+
+    Raises
+    ------
+    ValueError
+        If ``matrix`` is not square.
+
+    Examples
+    --------
     >>> m = symbolic_matrices()
     >>> is_symmetric(m["M"]), is_symmetric(m["C1"])
     (True, False)
@@ -279,6 +403,19 @@ def is_symmetric(matrix: sm.Matrix) -> bool:
 def vanishing_entries(matrices: dict[str, sm.Matrix] | None = None) -> list[tuple[str, int, int]]:
     r"""The entries ``(name, row, column)`` that are identically zero.
 
+    Parameters
+    ----------
+    matrices
+        SymPy matrices by name (default :func:`symbolic_matrices`).
+
+    Returns
+    -------
+    list of tuple
+        ``(name, row, column)`` of each entry that SymPy's automatic
+        simplification makes zero, in the order of ``matrices``, row by row.
+
+    Examples
+    --------
     >>> vanishing_entries()
     [('C1', 0, 0), ('K2', 0, 0), ('K2', 1, 0)]
     """
@@ -304,8 +441,32 @@ def parameter_dependence(expr: sm.Expr, p: types.SimpleNamespace | None = None) 
     round-off, :func:`is_zero_trig` of the derivative decides. So a symbol
     that cancels is not reported.
 
+    Parameters
+    ----------
+    expr
+        A SymPy expression in the parameter symbols of ``p``.
+    p
+        A namespace of symbols (default :func:`parameter_symbols`).
+
+    Returns
+    -------
+    frozenset of str
+        The names (:data:`~bikelib.parameters.PARAMETER_NAMES`) of the
+        parameters that ``expr`` depends on.
+
+    Raises
+    ------
+    ValueError
+        If ``expr`` has a symbol that is not a parameter of ``p``.
+
+    Examples
+    --------
     >>> sorted(parameter_dependence(symbolic_matrices()["K0"][0, 0]))
     ['mB', 'mF', 'mH', 'mR', 'rF', 'rR', 'zB', 'zH']
+    >>> parameter_dependence(sm.Symbol("v") * parameter_symbols().mB)
+    Traceback (most recent call last):
+    ...
+    ValueError: expr contains v: not parameter symbols
     """
     p = parameter_symbols() if p is None else p
     name_of = {getattr(p, n): n for n in PARAMETER_NAMES}
@@ -328,6 +489,22 @@ def dependence_table(
 ) -> dict[tuple[str, int, int], frozenset[str]]:
     r"""For every entry ``(name, row, column)``, the parameters it depends on.
 
+    Parameters
+    ----------
+    matrices
+        SymPy matrices by name, in the symbols of ``p`` (default
+        :func:`symbolic_matrices` of ``p``).
+    p
+        A namespace of symbols (default :func:`parameter_symbols`).
+
+    Returns
+    -------
+    dict
+        ``{(name, row, column): names}``, the :func:`parameter_dependence`
+        of each entry.
+
+    Examples
+    --------
     >>> t = dependence_table()
     >>> sorted(t["K2", 0, 1])[:4], t["K2", 0, 0]
     (['IFyy', 'IRyy', 'lam', 'mB'], frozenset())

@@ -273,6 +273,11 @@ def thesis_input_matrix(p: BenchmarkParameters) -> np.ndarray:
     Because :math:`M` is symmetric, so is :math:`M^{-1}`, and this equals the
     second column of :math:`B`: the steer-torque input :math:`u = T_\delta`.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+
     Returns
     -------
     numpy.ndarray

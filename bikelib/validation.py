@@ -56,6 +56,20 @@ def as_real_array(value: ArrayLike, name: str, *, finite: bool = True) -> np.nda
         Keyword only: refuse ``nan`` and ``inf`` (the default); ``False``
         leaves them to a caller that words its own rule.
 
+    Returns
+    -------
+    numpy.ndarray
+        The values as floats, of the shape of ``value`` (a float array is
+        returned as it is, not copied).
+
+    Raises
+    ------
+    TypeError
+        If ``value`` holds anything but real numbers (a bool, a string, ...).
+    ValueError
+        If ``value`` is a ragged nesting, or (with ``finite``) holds ``nan``
+        or ``inf``.
+
     Examples
     --------
     >>> as_real_array([1, 2.5], "t").tolist()
@@ -93,6 +107,26 @@ def as_real_array(value: ArrayLike, name: str, *, finite: bool = True) -> np.nda
 def as_speeds(v: ArrayLike, name: str = "v") -> np.ndarray:
     """Forward speeds [m/s]: a finite real scalar or 1-D array, each within ``MAX_SPEED``.
 
+    Parameters
+    ----------
+    v
+        The speed or speeds [m/s].
+    name
+        The argument's name, for the message.
+
+    Returns
+    -------
+    numpy.ndarray
+        The speeds as floats, shape ``()`` or ``(n,)`` [m/s].
+
+    Raises
+    ------
+    TypeError
+        If ``v`` holds anything but real numbers.
+    ValueError
+        If a speed is not finite or exceeds :data:`MAX_SPEED` in magnitude,
+        or ``v`` has more than one dimension.
+
     Examples
     --------
     >>> as_speeds(5).tolist(), as_speeds([0, 1]).tolist()
@@ -116,6 +150,26 @@ def as_speeds(v: ArrayLike, name: str = "v") -> np.ndarray:
 def check_speed_range(v_range: object, name: str = "v_range") -> tuple[float, float]:
     """``(v_min, v_max)`` [m/s]: two finite speeds with ``-MAX_SPEED <= v_min < v_max <= MAX_SPEED``.
 
+    Parameters
+    ----------
+    v_range
+        A pair of speeds ``(v_min, v_max)`` [m/s].
+    name
+        The argument's name, for the message.
+
+    Returns
+    -------
+    tuple of float
+        ``(v_min, v_max)`` as floats [m/s].
+
+    Raises
+    ------
+    TypeError
+        If ``v_range`` is not a pair of numbers.
+    ValueError
+        If the speeds are not finite, not increasing or beyond
+        :data:`MAX_SPEED`.
+
     Examples
     --------
     >>> check_speed_range((0, 10))
@@ -136,6 +190,28 @@ def check_speed_range(v_range: object, name: str = "v_range") -> tuple[float, fl
 
 def as_real_scalar(value: object, name: str, *, positive: bool = False) -> float:
     """``value`` as a float, refused unless it is one finite real number (positive if asked).
+
+    Parameters
+    ----------
+    value
+        The number.
+    name
+        The argument's name, for the message.
+    positive
+        Keyword only: refuse zero and negative numbers too.
+
+    Returns
+    -------
+    float
+        ``value`` as a Python float.
+
+    Raises
+    ------
+    TypeError
+        If ``value`` is not a real number (a bool, a string, ...).
+    ValueError
+        If ``value`` is not finite, not a scalar, or (with ``positive``) not
+        positive.
 
     Examples
     --------
@@ -163,6 +239,29 @@ def as_times(t: ArrayLike, name: str = "t", *, from_zero: bool = False, even: bo
 
     At most :data:`MAX_SAMPLES` of them; ``from_zero`` asks the first to be 0,
     ``even`` asks them to be evenly spaced (to a relative ``1e-6`` of the step).
+
+    Parameters
+    ----------
+    t
+        The times [s].
+    name
+        The argument's name, for the message.
+    from_zero
+        Keyword only: the first time must be 0.
+    even
+        Keyword only: the times must be evenly spaced.
+
+    Returns
+    -------
+    numpy.ndarray
+        The times as floats, shape ``(n,)`` with ``2 <= n <= MAX_SAMPLES`` [s].
+
+    Raises
+    ------
+    TypeError
+        If ``t`` holds anything but real numbers.
+    ValueError
+        If a rule above is broken.
 
     Examples
     --------
@@ -194,9 +293,40 @@ def as_times(t: ArrayLike, name: str = "t", *, from_zero: bool = False, even: bo
 
 
 class HasParameters(Protocol):
-    """A bicycle or a batch of bicycles: anything with the parameters by name (``to_dict``)."""
+    """A bicycle or a batch of bicycles: anything with the parameters by name (``to_dict``).
 
-    def to_dict(self) -> Mapping[str, ArrayLike]: ...
+    A type for the hints only: :class:`bikelib.parameters.BenchmarkParameters`
+    and :class:`bikelib.parameters.ParameterBatch` are such objects (this
+    module imports neither).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        None is taken: a protocol cannot be instantiated (``TypeError``).
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> p: HasParameters = benchmark()
+    >>> p.to_dict()["mB"]
+    85.0
+    """
+
+    def to_dict(self) -> Mapping[str, ArrayLike]:
+        """The parameters by name.
+
+        Returns
+        -------
+        collections.abc.Mapping
+            Parameter name to a number or an array of numbers [SI units].
+
+        Examples
+        --------
+        >>> from bikelib import benchmark
+        >>> benchmark().vary(mB=[50.0, 85.0]).to_dict()["mB"].tolist()
+        [50.0, 85.0]
+        """
+        ...
 
 
 def check_model_range(p: HasParameters, ok: ArrayLike, problem: str, name: str = "p") -> None:

@@ -1,7 +1,10 @@
 """bikelib.exercises: feedback without the answer, and a registry that matches the book."""
 
 import functools
+import importlib
+import inspect
 import re
+import types
 
 import nbformat
 import numpy as np
@@ -89,15 +92,79 @@ def test_registration_rules(demo):
     assert "ex-x" not in _REGISTRY
 
 
+@functools.cache
+def _answers() -> dict[str, np.ndarray]:
+    """Every registered answer, computed once."""
+    return {label: np.asarray(_REGISTRY[label].compute()) for label in exercises.labels()}
+
+
+def _shown_forms(value: float) -> set[str]:
+    """How a value could be printed (2, 3, 4 or 6 decimals, 3, 4 or 6 significant digits), where that
+    shows 3 significant digits or more: an integer such as 3, or 0.08 for 0.0755, is no giveaway."""
+    forms = {f"{value:.2f}", f"{value:.3f}", f"{value:.4f}", f"{value:.6f}"}
+    if abs(value - round(value)) > 1e-6:
+        forms |= {f"{value:.3g}", f"{value:.4g}", f"{value:.6g}"}
+    return {f for f in forms if "." in f and len(f.replace(".", "").lstrip("0")) >= 3}
+
+
+def _readable_text(module: types.ModuleType) -> str:
+    """Docstrings and comments of a module: what `help()` and the source show a student."""
+    docs = [inspect.getdoc(module) or ""]
+    own = [f for _, f in inspect.getmembers(module, inspect.isfunction) if f.__module__ == module.__name__]
+    docs += [inspect.getdoc(f) or "" for f in own]
+    return "\n".join(docs + re.findall(r"#.*", inspect.getsource(module)))
+
+
+def test_the_printed_forms_are_what_a_reader_would_recognise():
+    assert {"4.29", "4.292", "4.2924", "4.292383"} <= _shown_forms(4.2923825363)
+    assert "0.0755" in _shown_forms(0.07552) and "0.08" not in _shown_forms(0.07552)
+    assert "5" not in _shown_forms(5.0) and "5.00" in _shown_forms(5.0)
+
+
+ANSWER_MODULES = sorted({_REGISTRY[label].compute.__module__ for label in exercises.labels()})
+
+
 def test_every_answer_is_finite_and_its_hint_does_not_give_it_away():
-    for label in exercises.labels():
-        entry = _REGISTRY[label]
-        value = np.asarray(entry.compute())
+    for label, value in _answers().items():
         assert np.all(np.isfinite(value)), label
         for x in np.ravel(value):
-            for part in (x.real, x.imag):  # the answer to 3 or 4 significant digits
-                shown = {f"{abs(part):.3g}", f"{abs(part):.4g}"} - {"0", "1"}
-                assert not [s for s in shown if s in entry.hint], (label, entry.hint)
+            for part in (x.real, x.imag):
+                shown = [s for s in _shown_forms(abs(float(part))) if s in _REGISTRY[label].hint]
+                assert not shown, (label, _REGISTRY[label].hint)
+
+
+def test_answers_live_in_the_chapter_modules():
+    assert ANSWER_MODULES == [
+        f"bikelib.exercises.{part}" for part in ("balance", "control", "modelling", "nonlinear", "stability")
+    ]
+
+
+@pytest.mark.parametrize("module_name", ANSWER_MODULES)
+def test_docstrings_and_comments_do_not_reveal_the_answers(module_name):
+    """No answer appears in its module's docstrings or comments, in any of the usual printed forms."""
+    text = _readable_text(importlib.import_module(module_name))
+    for label, value in _answers().items():
+        if _REGISTRY[label].compute.__module__ != module_name:
+            continue
+        for x in np.ravel(value):
+            for part in {abs(float(x.real)), abs(float(x.imag))} - {0.0}:
+                for shown in _shown_forms(part):
+                    assert not re.search(rf"(?<![\d.]){re.escape(shown)}(?!\d)", text), (label, shown)
+
+
+@pytest.mark.parametrize("module_name", ANSWER_MODULES)
+def test_no_doctest_of_an_answer_shows_a_number(module_name):
+    """The examples of the answers' functions print True, False, a shape or check's refusal, never a value."""
+    for label in exercises.labels():
+        compute = _REGISTRY[label].compute
+        if compute.__module__ != module_name:
+            continue
+        outputs = re.findall(r">>> .*\n(?!>>>)(.+)", inspect.getdoc(compute) or "")
+        assert outputs, f"{label}: {compute.__name__} has no example"
+        for out in outputs:
+            refusal = re.fullmatch(r"Not yet: .* is off by \.\.\. Hint: \.\.\.", out)
+            shapes_and_truths = re.fullmatch(r"[()\d, ]*", re.sub(r"True|False", "", out))
+            assert refusal or shapes_and_truths, (label, out)
 
 
 # -- the registry and the book agree ---------------------------------------------------

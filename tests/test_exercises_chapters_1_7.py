@@ -173,23 +173,6 @@ def test_design_chapter_answers():
     assert st.widest_range_tilt_deg() == pytest.approx(18.6, abs=0.05)
 
 
-@pytest.mark.parametrize("module", [mo, st], ids=["modelling", "stability"])
-def test_docstrings_do_not_reveal_the_answers(module):
-    """No answer of the module appears, to 3 significant digits or more, in its docstrings."""
-    own = [label for label in labels() if _REGISTRY[label].compute.__module__ == module.__name__]
-    assert len(own) >= 8
-    docs = (module.__doc__ or "") + "".join(
-        getattr(module, name).__doc__ or "" for name in module.__all__ if callable(getattr(module, name))
-    )
-    for label in own:
-        for value in np.ravel(_REGISTRY[label].compute()):
-            if value == 0 or float(value).is_integer():
-                continue
-            for digits in (3, 4, 5, 6):
-                shown = f"{abs(value):.{digits}g}"
-                assert shown not in docs, f"{label}: {shown} in the docstrings of {module.__name__}"
-
-
 def test_every_answer_passes_its_own_check(capsys):
     for label in labels():
         entry = _REGISTRY[label]

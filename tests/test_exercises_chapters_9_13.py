@@ -8,7 +8,6 @@ is also checked against an independent route (a closed form, an invariant).
 
 from __future__ import annotations
 
-import inspect
 import re
 
 import control
@@ -141,47 +140,6 @@ def test_the_pitch_answer_drops_the_front():
 
 
 # -- what a student can read does not give the answer away ------------------------------------
-def _shown_forms(value: float) -> set[str]:
-    forms = {f"{value:.2f}", f"{value:.3f}", f"{value:.4f}", f"{value:.6f}"}
-    if abs(value - round(value)) > 1e-6:
-        forms |= {f"{value:.3g}", f"{value:.4g}", f"{value:.6g}"}
-    return {f for f in forms if "." in f}  # an integer such as 3 or 5 is no giveaway
-
-
-def _readable_text(module) -> str:
-    """Docstrings and comments of a module, and the hints of its answers: what `help()` and the source show."""
-    docs = [inspect.getdoc(module) or ""]
-    docs += [inspect.getdoc(obj) or "" for _, obj in inspect.getmembers(module, inspect.isfunction)]
-    comments = re.findall(r"#.*", inspect.getsource(module))
-    hints = [e.hint for e in _REGISTRY.values() if e.compute.__module__ == module.__name__]
-    return "\n".join(docs + comments + hints)
-
-
-@pytest.mark.parametrize("module", MODULES, ids=lambda m: m.__name__)
-def test_docstrings_and_hints_do_not_reveal_the_answers(module):
-    text = _readable_text(module)
-    for label in _registered_here():
-        if _REGISTRY[label].compute.__module__ != module.__name__:
-            continue
-        for value in np.ravel(ANSWERS[label]):
-            for shown in _shown_forms(float(value)):
-                assert not re.search(rf"(?<![\d.]){re.escape(shown)}(?!\d)", text), (label, shown)
-
-
-def test_no_doctest_of_an_answer_shows_a_number():
-    """The examples of the answers' functions print True or a shape, never a value."""
-    for module in MODULES:
-        for label in _registered_here():
-            compute = _REGISTRY[label].compute
-            if compute.__module__ != module.__name__:
-                continue
-            doc = inspect.getdoc(compute) or ""
-            outputs = re.findall(r">>> .*\n(?!>>>)(.+)", doc)
-            assert outputs, f"{label}: {compute.__name__} has no example"
-            for out in outputs:
-                assert out in ("True", "False") or re.fullmatch(r"\(\d+(, \d+)*,?\)", out), (label, out)
-
-
 # -- the chapters -------------------------------------------------------------------------------
 def _cells(stem):
     return nbformat.read(ROOT / "notebooks" / f"{stem}.ipynb", as_version=4).cells

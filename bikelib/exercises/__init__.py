@@ -118,7 +118,40 @@ def register_answer(
 def answer(
     label: str, *, rtol: float = 1e-3, atol: float = 0.0, hint: str, unit: str = ""
 ) -> Callable[[Callable[[], ArrayLike]], Callable[[], ArrayLike]]:
-    """Decorator form of :func:`register_answer`: ``@answer("ex-...", hint=...)``, with its options."""
+    """Decorator form of :func:`register_answer`: ``@answer("ex-...", hint=...)``, with its options.
+
+    Parameters
+    ----------
+    label
+        The exercise's label in the book (``ex-...``).
+    rtol, atol
+        Relative and absolute tolerance of a correct answer.
+    hint
+        What to tell a student whose answer is wrong (no answer in it).
+    unit
+        The unit of the answer, e.g. ``"m/s"``.
+
+    Returns
+    -------
+    Callable
+        The decorator: it registers the function of no arguments it is
+        applied to, as :func:`register_answer` does, and returns it unchanged.
+
+    Raises
+    ------
+    ValueError
+        When the decorator is applied, for the reasons of :func:`register_answer`.
+
+    Examples
+    --------
+    >>> @answer("ex-demo-wheelbase", rtol=1e-3, hint="read it from the parameters", unit="m")
+    ... def demo_wheelbase() -> float:
+    ...     return 1.5
+    >>> check("ex-demo-wheelbase", 1.2)
+    Not yet: 1.2 m for ex-demo-wheelbase is off by more than 0.1 %. Hint: read it from the parameters.
+    False
+    >>> del _REGISTRY["ex-demo-wheelbase"]  # the demo is not an exercise of the book
+    """
 
     def decorate(compute: Callable[[], ArrayLike]) -> Callable[[], ArrayLike]:
         return register_answer(label, compute, rtol=rtol, atol=atol, hint=hint, unit=unit)
@@ -139,6 +172,15 @@ def _load_chapters() -> None:
 def labels() -> list[str]:
     """Labels of all exercises that :func:`check` knows, sorted.
 
+    Every chapter's module of answers is imported first (once).
+
+    Returns
+    -------
+    list of str
+        The labels (``ex-...``), sorted.
+
+    Examples
+    --------
     >>> all(label.startswith("ex-") for label in labels())
     True
     """
@@ -197,6 +239,21 @@ def check(label: str, value: ArrayLike) -> bool:
     ValueError
         If ``label`` is not a known exercise, ``value`` does not have the
         answer's shape, or is complex where the answer is real.
+
+    Examples
+    --------
+    A made-up exercise (those of the book are registered by their chapters):
+
+    >>> register_answer("ex-demo-speed", lambda: 5.0, rtol=0.01,
+    ...                 hint="read it off the graph", unit="m/s")  # doctest: +ELLIPSIS
+    <function <lambda> at ...>
+    >>> check("ex-demo-speed", 4.0)
+    Not yet: 4 m/s for ex-demo-speed is off by more than 1 %. Hint: read it off the graph.
+    False
+    >>> check("ex-demo-speed", 5.02)
+    Correct: ex-demo-speed = 5.02 m/s is right (within 1 %).
+    True
+    >>> del _REGISTRY["ex-demo-speed"]  # the demo is not an exercise of the book
     """
     if not isinstance(label, str):
         raise TypeError(f"label = {label!r}: must be an exercise label (a str such as 'ex-weave-period')")

@@ -89,6 +89,25 @@ def with_rear_load(p: BenchmarkParameters, m: float, x: float, height: float) ->
     The load joins the rear frame: its mass, centre of mass and (by the
     parallel-axis theorem) its inertia about the new centre of mass.
 
+    Parameters
+    ----------
+    p
+        The bicycle.
+    m
+        Mass of the load [kg].
+    x
+        Position of the load forward of the rear contact point [m].
+    height
+        Height of the load above the ground [m].
+
+    Returns
+    -------
+    BenchmarkParameters
+        ``p`` with the rear frame's ``mB``, ``xB``, ``zB`` and inertia
+        replaced; the other parameters unchanged.
+
+    Examples
+    --------
     >>> loaded = with_rear_load(benchmark(), *CARGO_LOAD)
     >>> loaded.mB == benchmark().mB + CARGO_LOAD[0]
     True
@@ -175,6 +194,13 @@ BALANCE_SPEED = 3.0
 def wheelbase_for_balance_speed(target: float = BALANCE_SPEED) -> float:
     """The wheelbase [m] at which the benchmark's balance speed sqrt(-g K0_phiphi/K2_phidelta) is ``target``.
 
+    Parameters
+    ----------
+    target
+        The balance speed asked for [m/s]; :data:`BALANCE_SPEED` by default.
+
+    Examples
+    --------
     >>> 0.5 < wheelbase_for_balance_speed() < benchmark().w
     True
     """

@@ -89,6 +89,13 @@ DAMPER_SPEED = 4.5
 def steer_damper_limit(v: float = DAMPER_SPEED) -> float:
     """The steer damping [N m s/rad] above which the benchmark at ``v`` [m/s] is no longer self-stable.
 
+    Parameters
+    ----------
+    v
+        Forward speed [m/s]; :data:`DAMPER_SPEED` by default.
+
+    Examples
+    --------
     >>> steer_damper_limit() > 0
     True
     """
@@ -155,6 +162,13 @@ def weave_capsize_crossing() -> float:
 def front_wheel_for_weave_speed(target: float = 5.0) -> float:
     """The front wheel spin inertia I_Fyy [kg m^2] at which the benchmark's weave speed is ``target``.
 
+    Parameters
+    ----------
+    target
+        The weave speed asked for [m/s].
+
+    Examples
+    --------
     >>> 0 < front_wheel_for_weave_speed() < benchmark().IFyy
     True
     """
@@ -215,6 +229,13 @@ CAPSIZE_DOUBLING = 10.0
 def trail_for_slow_capsize(doubling: float = CAPSIZE_DOUBLING) -> float:
     """The trail c [m] at which the capsize lean of the benchmark at 8 m/s doubles in ``doubling`` [s].
 
+    Parameters
+    ----------
+    doubling
+        Doubling time of the capsize lean [s]; :data:`CAPSIZE_DOUBLING` by default.
+
+    Examples
+    --------
     >>> trail_for_slow_capsize() > benchmark().c
     True
     """
@@ -274,6 +295,13 @@ def trail_capsize_shift() -> float:
 def mass_for_weave_speed(target: float = 5.0) -> float:
     """The frame mass m_B [kg] at which the benchmark's weave speed is ``target`` [m/s].
 
+    Parameters
+    ----------
+    target
+        The weave speed asked for [m/s].
+
+    Examples
+    --------
     >>> 30.0 < mass_for_weave_speed() < 300.0
     True
     """
