@@ -36,7 +36,7 @@ help:
 	@echo "make book   build the HTML site into _build/html (warnings are errors)"
 	@echo "make test   the whole suite: lint, unit tests, doctests, every notebook (nbval),"
 	@echo "            the site, JupyterLab, student edition and wheel tests (after make book)"
-	@echo "make check  the quick loop (under a minute): lint, library tests, doctests,"
+	@echo "make check  the quick loop (under a minute): lint (ruff, mypy), library tests, doctests,"
 	@echo "            static notebook checks"
 	@echo "make bench  timings of the library's hot paths"
 	@echo "make pdf    the whole book as one PDF through LaTeX (_build/latex/book.pdf, and book.pdf"
@@ -96,6 +96,7 @@ check: lint
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/mypy
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py

@@ -1242,7 +1242,7 @@ def simulate(
             )
         return fall_angle - abs(x[STATE["phi"]])
 
-    falls.terminal = True
+    falls.terminal = True  # type: ignore[attr-defined]  # how solve_ivp marks a terminal event
     det0 = _constraint_determinant(pv, x0)
     if not abs(det0) > 0:
         raise ValueError(
@@ -1254,7 +1254,7 @@ def simulate(
         """Positive until the rolling constraints become singular (the sign of their determinant)."""
         return _constraint_determinant(pv, x) / det0
 
-    singular.terminal = True
+    singular.terminal = True  # type: ignore[attr-defined]  # how solve_ivp marks a terminal event
     torque(0.0, x0)  # a bad torques function is refused before the run
     with np.errstate(all="ignore"):  # overflow ends the run below, never silently
         sol = solve_ivp(

@@ -431,7 +431,7 @@ class BenchmarkParameters:
         if problems:
             raise ValueError("; ".join(problems))
         plain = {k: getattr(v, "nominal_value", v) for k, v in values.items()}
-        return cls(**plain, triangle_tolerance=triangle_tolerance)
+        return cls(**plain, triangle_tolerance=triangle_tolerance)  # type: ignore[arg-type]  # checked there
 
     def to_dict(self) -> dict[str, float]:
         """The 26 parameters as a plain dict, in the benchmark's order.

@@ -112,7 +112,7 @@ def style() -> Iterator[None]:
     """
     import matplotlib.pyplot as plt
 
-    with plt.rc_context(STYLE):
+    with plt.rc_context(STYLE):  # type: ignore[arg-type]  # matplotlib types the keys as literals
         yield
 
 

@@ -40,7 +40,7 @@ MAX_SPEED = 1000.0
 MAX_SAMPLES = 1_000_000
 
 
-def as_real_array(value: ArrayLike, name: str, *, finite: bool = True) -> np.ndarray:
+def as_real_array(value: object, name: str, *, finite: bool = True) -> np.ndarray:
     """``value`` as a float array, refused unless it holds finite real numbers.
 
     Booleans are not numbers here (``True`` is refused, alone or in a list),
@@ -180,7 +180,7 @@ def check_speed_range(v_range: object, name: str = "v_range") -> tuple[float, fl
     ValueError: v_range = (5.0, 1.0): need -1000 <= v_min < v_max <= 1000 m/s
     """
     try:
-        lo, hi = (float(x) for x in v_range)  # type: ignore[union-attr]
+        lo, hi = (float(x) for x in v_range)  # type: ignore[attr-defined]  # any object is tried
     except (TypeError, ValueError):
         raise TypeError(f"{name} = {v_range!r}: must be a pair of speeds (v_min, v_max) [m/s]") from None
     if not (np.isfinite(lo) and np.isfinite(hi) and -MAX_SPEED <= lo < hi <= MAX_SPEED):
@@ -226,7 +226,7 @@ def as_real_scalar(value: object, name: str, *, positive: bool = False) -> float
     ...
     ValueError: width = [1.0, 2.0]: must be one number (a scalar)
     """
-    arr = as_real_array(value, name)  # type: ignore[arg-type]
+    arr = as_real_array(value, name)
     if arr.ndim != 0:
         raise ValueError(f"{name} = {_short(value)}: must be one number (a scalar)")
     if positive and not arr > 0:

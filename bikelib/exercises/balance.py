@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .. import benchmark, stable_speed_range
+from .. import benchmark
 from ..model import intermediate_quantities
 from ..parameters import two_mass_skate
-from ..stable_speeds import stable_speed_intervals
+from ..stable_speeds import stable_range_batch, stable_speed_intervals
 from . import answer
 
 __all__ = ["tms_steer_torque", "front_spin_weave_speed", "tms_negative_trail_lowest_weave"]
@@ -75,7 +75,7 @@ def tms_negative_trail_lowest_weave() -> float:
     """
     p = two_mass_skate().replace(c=-0.02, lam=np.radians(-5.0))
     best = minimize_scalar(
-        lambda xH: stable_speed_range(p.replace(xH=xH)).v_weave,
+        lambda xH: float(stable_range_batch(p.replace(xH=xH))[0]),  # nan where never self-stable
         bounds=(1.03, 1.17),
         method="bounded",
         options={"xatol": 1e-9},

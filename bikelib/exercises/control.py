@@ -11,10 +11,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from .. import STATE_NAMES, benchmark, stable_speed_range, state_matrices
+from .. import STATE_NAMES, benchmark, state_matrices
 from ..controllability import input_matrix, output_matrix, uncontrollable_speeds, unobservable_speeds
 from ..design import bryson_weights, lqe, lqr_schedule
 from ..simulation import MAXIMA, PATH_STATE, TORQUE_MAX, lane_change, path_matrices, push_recovery
+from ..stable_speeds import stable_range_batch
 from . import answer
 
 #: The two-state system :math:`\dot x = Ax + bu` of the worked PBH example
@@ -255,8 +256,8 @@ def mass_range_width() -> float:
     >>> isinstance(mass_range_width(), float)
     True
     """
-    r = stable_speed_range(benchmark().replace(mB=120.0))
-    return float(r.v_capsize - r.v_weave)
+    v_weave, v_capsize = stable_range_batch(benchmark().replace(mB=120.0))
+    return float(v_capsize - v_weave)
 
 
 @answer(

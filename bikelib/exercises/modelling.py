@@ -16,8 +16,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from .. import BenchmarkParameters, benchmark, canonical_matrices, intermediate_quantities, stable_speed_range
+from .. import BenchmarkParameters, benchmark, canonical_matrices, intermediate_quantities
 from ..model import state_matrices
+from ..stable_speeds import stable_range_batch
 from ..symbolic import dependence_table, symbolic_matrices
 from ..thesis import thesis_quantities
 from . import answer
@@ -284,7 +285,7 @@ def capsize_speed_from_stiffness() -> float:
     Not yet: 5 m/s for ex-capsize-from-stiffness is off by ... Hint: ...
     False
     """
-    return float(stable_speed_range(benchmark()).v_capsize)
+    return float(stable_range_batch(benchmark())[1])
 
 
 @answer(

@@ -16,10 +16,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from .. import benchmark, canonical_matrices, characteristic_polynomial, eigenvalues, stable_speed_range
+from .. import benchmark, canonical_matrices, characteristic_polynomial, eigenvalues
 from ..model import first_order_form
 from ..modes import characteristic_speeds, mode_shapes, track_modes
-from ..stable_speeds import stable_range_sweep
+from ..stable_speeds import stable_range_batch, stable_range_sweep
 from . import answer
 
 __all__ = [
@@ -127,7 +127,7 @@ def weave_speed_from_hurwitz() -> float:
     >>> bool(np.polynomial.polynomial.polyval(weave_speed_from_hurwitz() ** 2, h3) < 1e-6 * abs(h3).max())
     True
     """
-    return float(stable_speed_range(benchmark()).v_weave)
+    return float(stable_range_batch(benchmark())[0])
 
 
 @answer(
@@ -307,7 +307,7 @@ def mass_for_weave_speed(target: float = 5.0) -> float:
     """
     p = benchmark()
     return float(
-        brentq(lambda m: stable_speed_range(p.replace(mB=m)).v_weave - target, 30.0, 300.0, xtol=1e-12)
+        brentq(lambda m: float(stable_range_batch(p.replace(mB=m))[0]) - target, 30.0, 300.0, xtol=1e-12)
     )
 
 
