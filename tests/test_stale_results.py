@@ -5,7 +5,9 @@ again only pages whose source changed. ``book/_ext/offline_site.py`` adds the
 library (``bikelib/**/*.py``, ``requirements.txt``, ``pyproject.toml``) to
 what decides that. A tiny book (``tests/fixtures/stale_book``, with its own
 stand-in ``bikelib/``) is built three times with the real extension: the
-notebook counts its executions.
+notebook counts its executions. Its figure differs from run to run, as the
+book's SVG figures do (they carry their date), and the site keeps only the
+figure of the last execution.
 """
 
 import os
@@ -58,5 +60,8 @@ def test_a_library_change_executes_the_notebooks_again(tmp_path):
     model.write_text(model.read_text().replace("VERSION = 1", "VERSION = 2"))
     assert build() == 2, "a change to bikelib must execute the notebook again"
     assert build() == 2
+    images = list((book / "_build" / "html" / "_images").iterdir())
+    assert len(images) == 1, f"figures of earlier executions are left in the site: {images}"
+    assert f"_images/{images[0].name}" in (book / "_build" / "html" / "counter.html").read_text()
     (book / "requirements.txt").write_text("numpy==2.4.6\n")
     assert build() == 3, "a change to the requirements must execute the notebook again"

@@ -13,7 +13,11 @@ Registered in ``_config.yml`` (``sphinx.local_extensions``). It
   every page: Jupyter Book always loads sphinx-thebe, whose loader declares
   ``THEBE_JS_URL`` (an unpkg address) twice, a JavaScript error on every page;
 - removes the themes' JavaScript/CSS source maps (``*.map``, a third of the
-  site's size) from the HTML output: readers never load them.
+  site's size) from the HTML output: readers never load them;
+- removes the figures of earlier builds from ``_images``: an SVG figure
+  carries its creation date, so each execution writes it under a new name,
+  and Sphinx never deletes an output file (after ten rebuilds the site held
+  ten copies of every figure).
 """
 
 from __future__ import annotations
@@ -88,9 +92,23 @@ def drop_source_maps(app: Sphinx, exception: Exception | None) -> None:
         path.unlink()
 
 
+def drop_stale_images(app: Sphinx, exception: Exception | None) -> None:
+    """Delete the files of the HTML output's ``_images`` that no page refers to any more."""
+    images = Path(app.outdir, "_images")
+    if exception is not None or app.builder.format != "html" or not images.is_dir():
+        return
+    pages = "\n".join(
+        p.read_text(encoding="utf-8", errors="replace") for p in Path(app.outdir).rglob("*.html")
+    )
+    for path in images.iterdir():
+        if path.is_file() and f"_images/{path.name}" not in pages:
+            path.unlink()
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("config-inited", check_mathjax)
     app.connect("env-get-outdated", outdated_notebooks)
     app.connect("html-page-context", drop_thebe, priority=900)
     app.connect("build-finished", drop_source_maps)
+    app.connect("build-finished", drop_stale_images)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
