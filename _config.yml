@@ -101,9 +101,6 @@ sphinx:
       ArrayLike: numpy.typing.ArrayLike
       ColorType: matplotlib.typing.ColorType
       LegendLocType: matplotlib.typing.LegendLocType
-      Value: bikelib.model.Value
-      ParameterSource: bikelib.model.ParameterSource
-      Override: bikelib.model.Override
     napoleon_use_param: false
     napoleon_use_rtype: false
     # Offline site: MathJax is served from the site itself (`make mathjax`,
