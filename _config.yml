@@ -87,9 +87,9 @@ sphinx:
     # cross-referenced; everything of bikelib must resolve.
     nitpick_ignore_regex:
       - ["py:(class|func|meth|data|obj|mod)", "(numpy|np|collections\\.abc|control|matplotlib|sympy|scipy|types|typing|os|pathlib)\\..*"]
-      # the aliases below by their names (autodoc_type_aliases); a signature with one is shown as
-      # written, so matplotlib's classes appear by their short names there
-      - ["py:class", "ArrayLike|ColorType|LegendLocType|Axes|Figure|FuncAnimation"]
+      # the aliases below by their names (autodoc_type_aliases); a signature with one, or with
+      # matplotlib's classes (which bikelib.plotting imports for its hints only), is shown as written
+      - ["py:class", "ArrayLike|ColorType|LegendLocType|Axes|Figure|FuncAnimation|Animation"]
       # bikelib.model's type aliases are documented there as data, which a type in a
       # signature (a py:class reference) does not find
       - ["py:class", "(bikelib\\.model\\.)?(Value|ParameterSource|Override)"]

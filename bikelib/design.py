@@ -498,15 +498,6 @@ class InputMargins(NamedTuple):
     Returned by :func:`input_margins`; the loop is stable for every factor on
     the input between ``lower`` and ``upper``.
 
-    Parameters
-    ----------
-    lower
-        Smallest stable factor on the input [-].
-    upper
-        Largest stable factor on the input [-].
-    phase
-        Phase margin [deg].
-
     Examples
     --------
     >>> A = np.array([[0.0, 1.0], [1.0, 0.0]]); B = np.array([[0.0], [1.0]])

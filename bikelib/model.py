@@ -16,17 +16,18 @@ symbols (see ``bikelib.symbolic``).
 
 from __future__ import annotations
 
-import types
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .parameters import BenchmarkParameters, ParameterBatch, check_bicycle
+from .parameters import BenchmarkParameters, Bicycle, ParameterBatch, check_bicycle
 from .validation import as_speeds, check_model_range
 
-if TYPE_CHECKING:  # for the hints only: the numeric model imports neither at run time
+if TYPE_CHECKING:  # for the hints only: the numeric model imports none of these at run time
+    import types
+
     import control
     import sympy
 
@@ -98,7 +99,7 @@ QUANTITY_NAMES = (
 Value: TypeAlias = "float | np.ndarray | sympy.Expr"
 #: Where the formulas read the 26 parameters from (as attributes), which is a
 #: bicycle, a batch or a namespace of SymPy symbols (:func:`bikelib.symbolic.parameter_symbols`).
-ParameterSource: TypeAlias = "BenchmarkParameters | ParameterBatch | types.SimpleNamespace"
+ParameterSource: TypeAlias = "Bicycle | types.SimpleNamespace"
 #: A replacement formula ``f(p, q)`` of one intermediate quantity, where ``q``
 #: holds the quantities computed before it (see :func:`intermediate_quantities`).
 Override: TypeAlias = "Callable[[ParameterSource, dict[str, Value]], Value]"
@@ -347,7 +348,7 @@ def entries_to_matrices(
 
 
 def canonical_matrices(
-    p: BenchmarkParameters | ParameterBatch,
+    p: Bicycle,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The canonical matrices ``(M, C1, K0, K2)`` of the benchmark bicycle model.
 
@@ -389,9 +390,7 @@ def canonical_matrices(
     return _canonical_matrices(p)
 
 
-def _canonical_matrices(
-    p: BenchmarkParameters | ParameterBatch, name: str = "p"
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _canonical_matrices(p: Bicycle, name: str = "p") -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`canonical_matrices`, naming the bicycle ``name`` in a refusal."""
     check_bicycle(p, name)
     try:
@@ -416,7 +415,7 @@ def _canonical_matrices(
     return M, C1, K0, K2
 
 
-def state_matrices(p: BenchmarkParameters | ParameterBatch, v: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+def state_matrices(p: Bicycle, v: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     r"""First-order form :math:`\dot x = A x + B u`, batched over speed.
 
     The state is ``x = [phi, delta, phi_dot, delta_dot]`` [rad, rad, rad/s,
@@ -461,9 +460,7 @@ def state_matrices(p: BenchmarkParameters | ParameterBatch, v: ArrayLike) -> tup
     return A, B
 
 
-def speed_matrices(
-    p: BenchmarkParameters | ParameterBatch, v: ArrayLike
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def speed_matrices(p: Bicycle, v: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""``(M, C, K)`` with :math:`C = vC_1` and :math:`K = gK_0 + v^2K_2` at speed ``v``.
 
     The second-order form :math:`M\ddot q + C\dot q + Kq = f` at a given
@@ -658,9 +655,7 @@ def eigenvalues(p: BenchmarkParameters, speeds: ArrayLike) -> np.ndarray:
 CHUNK = 65_536
 
 
-def eigenvalues_in_chunks(
-    p: BenchmarkParameters | ParameterBatch, speeds: ArrayLike, sort: bool = True
-) -> np.ndarray:
+def eigenvalues_in_chunks(p: Bicycle, speeds: ArrayLike, sort: bool = True) -> np.ndarray:
     """Eigenvalues of the state matrices over many speeds, ``CHUNK`` speeds at a time.
 
     The memory used is the result itself (16 bytes per eigenvalue, 64 per
@@ -714,7 +709,7 @@ def _mixdet(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     )
 
 
-def characteristic_polynomial(p: BenchmarkParameters | ParameterBatch, name: str = "p") -> np.ndarray:
+def characteristic_polynomial(p: Bicycle, name: str = "p") -> np.ndarray:
     r"""Coefficients of :math:`\det(M s^2 + v C_1 s + g K_0 + v^2 K_2)` in s and v.
 
     Parameters

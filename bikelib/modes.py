@@ -32,7 +32,7 @@ from .model import (
 )
 from .parameters import BenchmarkParameters
 from .stable_speeds import hopf_speeds, normalised_polynomial, stable_speed_range
-from .validation import MAX_SPEED, _short, as_real_array, as_speeds
+from .validation import MAX_SPEED, as_real_array, as_speeds, short_repr
 
 __all__ = [
     "MODE_LABELS",
@@ -53,14 +53,6 @@ _PERMUTATIONS = np.array(list(itertools.permutations(range(4))))  # (24, 4)
 
 class TrackedModes(NamedTuple):
     """Eigenvalues against speed, labelled by mode (see :func:`track_modes`).
-
-    Parameters
-    ----------
-    speeds
-        The speeds [m/s], shape ``(n,)``.
-    eigenvalues
-        The eigenvalues [1/s], complex, shape ``(n, 4)``, columns labelled by
-        :data:`MODE_LABELS`.
 
     Examples
     --------
@@ -210,19 +202,6 @@ def track_modes(p: BenchmarkParameters, speeds: ArrayLike) -> TrackedModes:
 
 class CharacteristicSpeeds(NamedTuple):
     """The characteristic speeds of a bicycle (see :func:`characteristic_speeds`).
-
-    Parameters
-    ----------
-    v_d
-        Speed [m/s] where the two real eigenvalues meet.
-    s_d
-        The double eigenvalue [1/s] at ``v_d``.
-    v_weave
-        Weave speed [m/s].
-    omega_weave
-        Weave angular frequency [rad/s] at the weave speed.
-    v_capsize
-        Capsize speed [m/s].
 
     Examples
     --------
@@ -382,14 +361,6 @@ def characteristic_speeds(p: BenchmarkParameters) -> CharacteristicSpeeds:
 class ModeShapes(NamedTuple):
     """Eigenvectors of the tracked modes (see :func:`mode_shapes`).
 
-    Parameters
-    ----------
-    modes
-        The tracked eigenvalues the vectors belong to.
-    vectors
-        The eigenvectors ``(phi, delta, phi_dot, delta_dot)``, complex, shape
-        ``(n, 4, 4)`` (speed, entry, mode column), roll component 1.
-
     Examples
     --------
     >>> from bikelib import benchmark
@@ -437,7 +408,9 @@ class ModeShapes(NamedTuple):
     def phase_deg(self) -> np.ndarray:
         """Phase of the steer relative to the roll [deg], in (-180, 180].
 
-        Positive where the steer leads the roll; shape ``(n, 4)``.
+        Shape ``(n, 4)``. For an oscillation (the weave's pair) it is positive
+        where the steer leads the roll in the column with the positive
+        imaginary part; its conjugate column has the opposite sign.
 
         Examples
         --------
@@ -534,10 +507,10 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
 
     speed = as_speeds(v, "v")
     if speed.ndim != 0:
-        raise ValueError(f"v = {_short(v)}: free_response takes one speed (a scalar) [m/s]")
+        raise ValueError(f"v = {short_repr(v)}: free_response takes one speed (a scalar) [m/s]")
     state = as_real_array(x0, "x0", finite=False)
     if state.shape != (4,) or not np.all(np.isfinite(state)):
-        raise ValueError(f"x0 = {_short(x0)}: must be 4 finite numbers (phi, delta, phi_dot, delta_dot)")
+        raise ValueError(f"x0 = {short_repr(x0)}: must be 4 finite numbers (phi, delta, phi_dot, delta_dot)")
     times = as_real_array(t, "t")
     if times.ndim != 1:
         raise ValueError(f"t has shape {times.shape}: times must be a finite 1-D array [s]")
@@ -549,7 +522,7 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
         k = int(np.argmax(bad))
         rate = float(np.max(np.abs(np.linalg.eigvals(A))))
         raise ValueError(
-            f"t = {_short(t)}: the free response overflows the floating-point range at t = {times[k]:g} s "
+            f"t = {short_repr(t)}: the free response overflows the floating-point range at t = {times[k]:g} s "
             f"(e^(A t) with |A t| up to {rate * abs(times[k]):.3g}: the bicycle's eigenvalues reach "
             f"{rate:.3g} 1/s in modulus); take shorter times"
         )

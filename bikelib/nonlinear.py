@@ -59,7 +59,7 @@ from numpy.typing import ArrayLike
 from .model import STATE_NAMES as LINEAR_STATE_NAMES
 from .parameters import PARAMETER_NAMES, BenchmarkParameters, ParameterBatch
 from .symbolic import parameter_symbols
-from .validation import MAX_SPEED, _short, as_real_array, as_real_scalar, as_speeds, as_times
+from .validation import MAX_SPEED, as_real_array, as_real_scalar, as_speeds, as_times, short_repr
 
 __all__ = [
     "COORDINATE_NAMES",
@@ -109,7 +109,7 @@ _Entries = list[float | complex | np.ndarray]
 class NonlinearWhipple:
     """The symbolic nonlinear model (the result of :func:`derive`).
 
-    Parameters
+    Attributes
     ----------
     q, u
         Plain SymPy symbols standing for the 8 coordinates and 6 speeds.
@@ -413,7 +413,7 @@ def _param_values(
     ):
         return _rolling_wheels(np.array([[getattr(b, n) for n in PARAMETER_NAMES] for b in p]).T)
     raise TypeError(
-        f"p = {_short(p)}: must be a BenchmarkParameters, a ParameterBatch or a non-empty sequence "
+        f"p = {short_repr(p)}: must be a BenchmarkParameters, a ParameterBatch or a non-empty sequence "
         "of BenchmarkParameters; make one from a dict with BenchmarkParameters.from_dict(d)"
     )
 
@@ -442,7 +442,7 @@ def _one_bicycle(p: object) -> np.ndarray:
     """The 26 parameter values (26,) of one bicycle, or a TypeError naming ``p``."""
     if not isinstance(p, BenchmarkParameters):
         raise TypeError(
-            f"p = {_short(p)}: must be one bicycle, a BenchmarkParameters; make one from a dict "
+            f"p = {short_repr(p)}: must be one bicycle, a BenchmarkParameters; make one from a dict "
             "with BenchmarkParameters.from_dict(d)"
         )
     return _param_values(p)
@@ -515,15 +515,15 @@ def _numbers(value: ArrayLike, name: str) -> np.ndarray:
     try:
         arr = np.asarray(value)
     except ValueError:  # ragged
-        raise ValueError(f"{name} = {_short(value)}: must be a rectangular array of numbers") from None
+        raise ValueError(f"{name} = {short_repr(value)}: must be a rectangular array of numbers") from None
     if arr.dtype.kind not in "biufc" or isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} = {_short(value)}: must be numbers, not {type(value).__name__}")
+        raise TypeError(f"{name} = {short_repr(value)}: must be numbers, not {type(value).__name__}")
     arr = arr.astype(complex if arr.dtype.kind == "c" else float)
     bad = ~np.isfinite(arr)
     if np.any(bad):
         where = tuple(int(i) for i in np.argwhere(bad)[0])
         first = f" ({name}[{', '.join(map(str, where))}] = {arr[where].item()!r})" if where else ""
-        raise ValueError(f"{name} = {_short(value)}: must be finite{first}")
+        raise ValueError(f"{name} = {short_repr(value)}: must be finite{first}")
     return arr
 
 
@@ -698,7 +698,7 @@ def pitch_angle(p: BenchmarkParameters, roll: ArrayLike = 0.0, steer: ArrayLike 
     angles = {"roll": as_real_array(roll, "roll"), "steer": as_real_array(steer, "steer")}
     for name, val in angles.items():
         if not np.all(np.abs(val) < np.pi / 2):
-            raise ValueError(f"{name} = {_short(val.tolist())}: must lie in (-pi/2, pi/2) [rad]")
+            raise ValueError(f"{name} = {short_repr(val.tolist())}: must lie in (-pi/2, pi/2) [rad]")
     try:
         phi, delta = np.broadcast_arrays(angles["roll"], angles["steer"])
     except ValueError:
@@ -879,7 +879,7 @@ def initial_state(
     _one_bicycle(p)
     speed = as_speeds(v)
     if speed.ndim != 0:
-        raise ValueError(f"v = {_short(v)}: initial_state takes one speed (a scalar) [m/s]")
+        raise ValueError(f"v = {short_repr(v)}: initial_state takes one speed (a scalar) [m/s]")
     v = float(speed)
     roll, steer = as_real_scalar(roll, "roll"), as_real_scalar(steer, "steer")
     roll_rate = as_real_scalar(roll_rate, "roll_rate")
@@ -977,7 +977,7 @@ def linearised_matrices(
 class Simulation:
     """A nonlinear simulation (the result of :func:`simulate`).
 
-    Parameters
+    Attributes
     ----------
     t
         Times [s], shape ``(n,)``.
@@ -1162,7 +1162,9 @@ def simulate(
     if max_steps < 1:
         raise ValueError(f"max_steps = {max_steps!r}: must be a positive integer")
     if torques is not None and not callable(torques):
-        raise TypeError(f"torques = {_short(torques)}: must be a function torques(t, x) -> (T_phi, T_delta)")
+        raise TypeError(
+            f"torques = {short_repr(torques)}: must be a function torques(t, x) -> (T_phi, T_delta)"
+        )
     zero = np.zeros(2)
 
     def torque(time_: float, x: np.ndarray) -> np.ndarray:
@@ -1176,7 +1178,7 @@ def simulate(
             kind = "O"
         if kind not in "biuf":
             raise TypeError(
-                f"torques(t, x) = {_short(value)} at t = {float(time_):.6g} s: must return two real numbers "
+                f"torques(t, x) = {short_repr(value)} at t = {float(time_):.6g} s: must return two real numbers "
                 "(T_phi, T_delta) [N m]"
             )
         if T.shape != (2,):
@@ -1204,7 +1206,7 @@ def simulate(
 
     def too_long(time_: float) -> ValueError:
         return ValueError(
-            f"t = {_short(t)}: the run needed more than max_steps = {max_steps} integration steps "
+            f"t = {short_repr(t)}: the run needed more than max_steps = {max_steps} integration steps "
             f"(it reached t = {float(time_):.6g} of {times[-1]:.6g} s); shorten it, loosen rtol = {rtol!r} "
             "and atol, or raise max_steps"
         )
@@ -1270,7 +1272,7 @@ def simulate(
     if sol.status == 1 and sol.t_events[1].size:
         at, x_at = float(sol.t_events[1][0]), sol.y_events[1][0]
         raise ValueError(
-            f"t = {_short(t)}: at t = {at:.6g} s (roll = {x_at[STATE['phi']]:.6g}, steer = "
+            f"t = {short_repr(t)}: at t = {at:.6g} s (roll = {x_at[STATE['phi']]:.6g}, steer = "
             f"{x_at[STATE['delta']]:.6g} rad) the bicycle reaches a kinematic singularity of the rolling "
             "constraints (the front wheel turned across the rear frame's heading: the yaw and pitch rates "
             "are not determined), where the model cannot go on; simulate up to an earlier time"

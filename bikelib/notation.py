@@ -34,19 +34,6 @@ __all__ = ["Symbol", "GROUPS", "symbols", "lookup", "latex_unit", "markdown_tabl
 class Symbol:
     """One symbol of the book.
 
-    Parameters
-    ----------
-    name
-        Its name in ``bikelib``.
-    symbol
-        Its LaTeX, without dollars.
-    unit
-        Its SI unit, ``"-"`` or ``"mixed"``.
-    description
-        What it means.
-    group
-        The key of its group in :data:`GROUPS`.
-
     Examples
     --------
     >>> s = lookup("v")

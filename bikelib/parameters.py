@@ -468,6 +468,8 @@ class BenchmarkParameters:
 
         Raises
         ------
+        TypeError
+            If a value is not a real number.
         ValueError
             If a name is not a parameter, or the new bicycle is not physical.
 

@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.animation import Animation, FuncAnimation
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.typing import ColorType, LegendLocType
 from numpy.typing import ArrayLike
 
 from .geometry import bicycle_geometry
-from .modes import TrackedModes
+from .modes import MODE_LABELS, TrackedModes
 from .parameters import BenchmarkParameters
+
+if TYPE_CHECKING:  # for the hints only: importing bikelib.plotting does not load matplotlib
+    from matplotlib.animation import Animation, FuncAnimation
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.typing import ColorType, LegendLocType
 
 __all__ = [
     "STYLE",
@@ -75,7 +77,7 @@ MODE_COLORS = {"weave": "tab:red", "capsize": "tab:blue", "caster": "tab:green"}
 
 #: Colour and line style per mode (told apart without colour too); plot a
 #: mode with ``ax.plot(x, y, **MODE_STYLES["weave"])``.
-MODE_STYLES: dict[str, dict[str, str]] = {
+MODE_STYLES: dict[str, dict[str, Any]] = {
     "weave": {"color": MODE_COLORS["weave"], "linestyle": "-"},
     "capsize": {"color": MODE_COLORS["capsize"], "linestyle": "--"},
     "caster": {"color": MODE_COLORS["caster"], "linestyle": "-."},
@@ -83,7 +85,7 @@ MODE_STYLES: dict[str, dict[str, str]] = {
 
 #: The two characteristic speeds in the colour and style of the mode that
 #: crosses zero there: the weave speed (weave) and the capsize speed (capsize).
-SPEED_STYLES: dict[str, dict[str, str]] = {
+SPEED_STYLES: dict[str, dict[str, Any]] = {
     "v_weave": MODE_STYLES["weave"],
     "v_capsize": MODE_STYLES["capsize"],
 }
@@ -412,7 +414,6 @@ def plot_eigenvalues_vs_speed(
     (['weave', 'capsize', 'caster', 'self-stable'], (np.float64(0.0), np.float64(10.0)))
     >>> plt.close(ax.figure)
     """
-    from .modes import MODE_LABELS
 
     if part not in ("real", "imag"):
         raise ValueError(f"part = {part!r}: must be 'real' or 'imag'")
@@ -424,7 +425,7 @@ def plot_eigenvalues_vs_speed(
     columns = _PANEL_COLUMNS[part] if part == "real" else (0,)
     for i in columns:
         label = MODE_LABELS[i]
-        line: dict[str, Any] = MODE_STYLES[label]  # keyword arguments of Axes.plot
+        line = MODE_STYLES[label]
         ax.plot(modes.speeds, values[:, i], **line, label=None if label in seen else label)
         seen.add(label)
     if stable is not None and np.isfinite(stable[0]):
@@ -581,7 +582,7 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes
     handles = [Line2D([], [], lw=1.2, label=r"roll $\phi$", **roll)]
     tips = [1.0 + 0.0j]
     for k, (name, r) in enumerate(ratios.items()):
-        line: dict[str, Any] = MODE_STYLES.get(name.split(",")[0].strip(), {"color": "0.3", "linestyle": ":"})
+        line = MODE_STYLES.get(name.split(",")[0].strip(), {"color": "0.3", "linestyle": ":"})
         phasor(complex(r), line, 2.5, 3 + k)
         handles.append(Line2D([], [], lw=2.5, label=rf"steer $\delta$, {name}", **line))
         tips.append(complex(r))
@@ -717,6 +718,9 @@ def animate_motion(
         raise ValueError(
             f"len(t) = {len(t)}, len(phi) = {len(phi)}, len(delta) = {len(delta)}: must be equal"
         )
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.figure import Figure
+
     with style():
         if fig is None:
             fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
@@ -1017,6 +1021,8 @@ class EigenvalueExplorerFigure:
     def __init__(
         self, modes: TrackedModes, stable: tuple[float, float] | None, v: float, title: str = ""
     ) -> None:
+        from matplotlib.figure import Figure
+
         with style():
             # a fixed layout and a fixed legend place: no layout search per redraw;
             # at most 7 in wide, the width of the book's column

@@ -30,7 +30,7 @@ from scipy.signal import lsim
 from .design import bryson_weights, lqr_gains
 from .model import STATE_NAMES, intermediate_quantities, state_matrices
 from .parameters import BenchmarkParameters, check_bicycle
-from .validation import MAX_SAMPLES, _short, as_real_array, as_real_scalar, as_speeds, as_times
+from .validation import MAX_SAMPLES, as_real_array, as_real_scalar, as_speeds, as_times, short_repr
 
 __all__ = [
     "PATH_STATE_NAMES",
@@ -123,7 +123,7 @@ def path_matrices(
 def _check_flag(value: object, name: str) -> bool:
     """A bool argument (``True``/``False``), or a TypeError naming it."""
     if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} = {_short(value)}: must be True or False")
+        raise TypeError(f"{name} = {short_repr(value)}: must be True or False")
     return bool(value)
 
 
@@ -300,7 +300,7 @@ def path_lqr(
     ((2, 1, 6), -33.3333)
     """
     if maxima is not None and not isinstance(maxima, Mapping):
-        raise TypeError(f"maxima = {_short(maxima)}: must be a dict of state names to largest values")
+        raise TypeError(f"maxima = {short_repr(maxima)}: must be a dict of state names to largest values")
     bad = set(maxima or {}) - set(PATH_STATE_NAMES)
     if bad:
         raise ValueError(f"maxima has keys {sorted(bad, key=str)!r}: not states of {PATH_STATE_NAMES}")
@@ -308,9 +308,9 @@ def path_lqr(
     for name, value in (maxima or {}).items():
         arr = np.asarray(value) if not isinstance(value, (str, bytes)) else np.asarray(None)
         if arr.dtype.kind not in "iuf" or arr.ndim != 0 or isinstance(value, (bool, np.bool_)):
-            raise TypeError(f"maxima[{name!r}] = {_short(value)}: must be a number [the state's unit]")
+            raise TypeError(f"maxima[{name!r}] = {short_repr(value)}: must be a number [the state's unit]")
         if not float(arr) > 0:  # nan fails too
-            raise ValueError(f"maxima[{name!r}] = {_short(value)}: must be positive (inf: not weighted)")
+            raise ValueError(f"maxima[{name!r}] = {short_repr(value)}: must be positive (inf: not weighted)")
     torque_max = as_real_scalar(torque_max, "torque_max", positive=True)
     k = _n_states(_check_flag(lateral, "lateral"))
     A, B = path_matrices(p, v, lateral)
@@ -318,7 +318,7 @@ def path_lqr(
     what = "heading and the lateral position" if lateral else "heading"
     if np.any(speeds == 0):
         raise ValueError(
-            f"v = {_short(v)}: at v = 0 the {what} cannot be steered (the path is uncontrollable "
+            f"v = {short_repr(v)}: at v = 0 the {what} cannot be steered (the path is uncontrollable "
             "at rest), so no LQR exists; give nonzero speeds"
         )
     Q = bryson_weights(*(m[name] for name in PATH_STATE_NAMES[:k]))
@@ -338,10 +338,10 @@ def _failed_systems(message: str, speeds: np.ndarray) -> str:
 
     match = re.search(r"system\(s\) \[([0-9, ]*)\]", message)
     if not match or not match.group(1).strip():
-        return _short(speeds.tolist())
+        return short_repr(speeds.tolist())
     flat = speeds.reshape(-1)
     index = [int(i) for i in match.group(1).split(",")]
-    return _short([float(flat[i]) for i in index if i < flat.size] if flat.size > 1 else float(flat[0]))
+    return short_repr([float(flat[i]) for i in index if i < flat.size] if flat.size > 1 else float(flat[0]))
 
 
 def _run(
@@ -359,7 +359,7 @@ def _run(
     ``impulse`` [N m s]: ``x0 = impulse * B[:, 0]`` (see :func:`push_recovery`).
     """
     if np.ndim(v) != 0:
-        raise ValueError(f"v = {_short(v)}: a manoeuvre is simulated at one speed (a scalar)")
+        raise ValueError(f"v = {short_repr(v)}: a manoeuvre is simulated at one speed (a scalar)")
     A, B = path_matrices(p, v)
     impulse = as_real_scalar(impulse, "impulse")
     x0 = impulse * B[:, 0]

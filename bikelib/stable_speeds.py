@@ -42,13 +42,6 @@ __all__ = [
 class StableSpeedRange(NamedTuple):
     """An interval of forward speed [m/s] in which the bicycle is self-stable.
 
-    Parameters
-    ----------
-    v_weave
-        The lower bound [m/s].
-    v_capsize
-        The upper bound [m/s], ``inf`` if there is none.
-
     Examples
     --------
     >>> from bikelib import benchmark

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -51,11 +50,8 @@ from .model import (
     intermediate_quantities,
     matrix_entries,
 )
-from .parameters import BenchmarkParameters, ParameterBatch
+from .parameters import BenchmarkParameters, Bicycle
 from .validation import as_speeds
-
-if TYPE_CHECKING:  # for the hints only (the formulas take symbols too)
-    pass
 
 __all__ = [
     "THESIS_TABLE_1",
@@ -158,7 +154,7 @@ def _check_misprints(misprints: Iterable[str]) -> tuple[str, ...]:
 
 
 def thesis_quantities(
-    p: BenchmarkParameters | ParameterBatch, misprints: Iterable[str] = tuple(MISPRINTS)
+    p: Bicycle, misprints: Iterable[str] = tuple(MISPRINTS)
 ) -> dict[str, float | np.ndarray]:
     """The intermediate quantities with some of the thesis' misprints.
 
@@ -188,7 +184,7 @@ def thesis_quantities(
 
 
 def thesis_matrices(
-    p: BenchmarkParameters | ParameterBatch, misprints: Iterable[str] = tuple(MISPRINTS)
+    p: Bicycle, misprints: Iterable[str] = tuple(MISPRINTS)
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     r"""``(M, C1, K0, K2)`` computed with some of the thesis' misprints.
 

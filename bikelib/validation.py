@@ -26,6 +26,7 @@ __all__ = [
     "check_speed_range",
     "check_model_range",
     "HasParameters",
+    "short_repr",
 ]
 
 #: The largest forward speed [m/s] the functions accept. The linear model's
@@ -91,16 +92,16 @@ def as_real_array(value: object, name: str, *, finite: bool = True) -> np.ndarra
         raw = np.asarray(value)
     except ValueError:  # a ragged nesting of sequences
         raise ValueError(
-            f"{name} = {_short(value)}: must be a number or a rectangular array of numbers"
+            f"{name} = {short_repr(value)}: must be a number or a rectangular array of numbers"
         ) from None
     kind = raw.dtype.kind
     if kind == "b" or _holds_bool(value):
-        raise TypeError(f"{name} = {_short(value)}: must be real numbers, not bool")
+        raise TypeError(f"{name} = {short_repr(value)}: must be real numbers, not bool")
     if kind not in "iuf":
-        raise TypeError(f"{name} = {_short(value)}: must be real numbers, not {type(value).__name__}")
+        raise TypeError(f"{name} = {short_repr(value)}: must be real numbers, not {type(value).__name__}")
     arr = raw.astype(float, copy=False)  # a list is read once
     if finite and not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} = {_short(value)}: must be finite")
+        raise ValueError(f"{name} = {short_repr(value)}: must be finite")
     return arr
 
 
@@ -141,7 +142,7 @@ def as_speeds(v: ArrayLike, name: str = "v") -> np.ndarray:
         raise ValueError(f"{name} has shape {arr.shape}: must be a scalar or a 1-D array of speeds [m/s]")
     if arr.size and np.max(np.abs(arr)) > MAX_SPEED:
         raise ValueError(
-            f"{name} = {_short(v)}: speeds must lie within +-{MAX_SPEED:g} m/s "
+            f"{name} = {short_repr(v)}: speeds must lie within +-{MAX_SPEED:g} m/s "
             "(beyond it round-off swamps the model's smallest eigenvalue)"
         )
     return arr
@@ -228,9 +229,9 @@ def as_real_scalar(value: object, name: str, *, positive: bool = False) -> float
     """
     arr = as_real_array(value, name)
     if arr.ndim != 0:
-        raise ValueError(f"{name} = {_short(value)}: must be one number (a scalar)")
+        raise ValueError(f"{name} = {short_repr(value)}: must be one number (a scalar)")
     if positive and not arr > 0:
-        raise ValueError(f"{name} = {_short(value)}: must be positive")
+        raise ValueError(f"{name} = {short_repr(value)}: must be positive")
     return float(arr)
 
 
@@ -279,16 +280,16 @@ def as_times(t: ArrayLike, name: str = "t", *, from_zero: bool = False, even: bo
     times = as_real_array(t, name)
     if times.ndim != 1 or times.size < 2 or np.any(np.diff(times) <= 0):
         raise ValueError(
-            f"{name} = {_short(t)}: times must increase strictly (at least two, a 1-D array) [s]"
+            f"{name} = {short_repr(t)}: times must increase strictly (at least two, a 1-D array) [s]"
         )
     if times.size > MAX_SAMPLES:
         raise ValueError(f"{name} has {times.size} times: at most MAX_SAMPLES = {MAX_SAMPLES} per run")
     if from_zero and times[0] != 0.0:
-        raise ValueError(f"{name} = {_short(t)}: the times must start at 0 [s]")
+        raise ValueError(f"{name} = {short_repr(t)}: the times must start at 0 [s]")
     if even:
         step = np.diff(times)
         if np.ptp(step) > 1e-6 * np.max(step):
-            raise ValueError(f"{name} = {_short(t)}: the times must be evenly spaced [s]")
+            raise ValueError(f"{name} = {short_repr(t)}: the times must be evenly spaced [s]")
     return times
 
 
@@ -299,17 +300,14 @@ class HasParameters(Protocol):
     and :class:`bikelib.parameters.ParameterBatch` are such objects (this
     module imports neither).
 
-    Parameters
-    ----------
-    *args, **kwargs
-        None is taken: a protocol cannot be instantiated (``TypeError``).
-
     Examples
     --------
     >>> from bikelib import benchmark
-    >>> p: HasParameters = benchmark()
-    >>> p.to_dict()["mB"]
-    85.0
+    >>> def total_mass(p: HasParameters) -> float:
+    ...     d = p.to_dict()
+    ...     return float(d["mR"] + d["mB"] + d["mH"] + d["mF"])
+    >>> total_mass(benchmark())
+    94.0
     """
 
     def to_dict(self) -> Mapping[str, ArrayLike]:
@@ -399,11 +397,28 @@ def _holds_bool(value: object) -> bool:
     return bool(kinds & {list, tuple}) and any(_holds_bool(x) for x in value if isinstance(x, (list, tuple)))
 
 
-def _short(value: object) -> str:
-    """``repr`` of a value, shortened for a message (an array on one line, summarised).
+def short_repr(value: object) -> str:
+    """``repr`` of a value, shortened for an error message (an array on one line, summarised).
 
-    >>> _short(np.array([0.0, float("nan"), 2.0]))
+    Every error message of the library shows the refused value this way.
+
+    Parameters
+    ----------
+    value
+        Anything.
+
+    Returns
+    -------
+    str
+        At most 80 characters: a small array as a list, a large one as its
+        shape and first and last entries.
+
+    Examples
+    --------
+    >>> short_repr(np.array([0.0, float("nan"), 2.0]))
     '[0.0, nan, 2.0]'
+    >>> short_repr(np.arange(100.0))
+    'array of shape (100,) [0, 1, ..., 98, 99]'
     """
     if isinstance(value, np.ndarray):
         if value.size <= 6:

@@ -36,7 +36,7 @@ TAG = "solution"
 #: Entries of the repository that are not part of the book's sources (nor is any hidden one, such
 #: as .git, .venv or a tool's cache).
 NOT_BOOK = frozenset(
-    "_build bikelib bikelib.egg-info tests benchmarks scripts assignments __pycache__".split()
+    "_build bikelib bikelib.egg-info tests benchmarks scripts assignments __pycache__ node_modules".split()
 )
 DEFAULT_COPY, DEFAULT_OUT = ROOT / "_build" / "student-src", ROOT / "_build" / "student"
 _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)
@@ -236,7 +236,7 @@ def verify(src: Path = ROOT, out: Path = DEFAULT_OUT) -> dict[str, list[str]]:
     site = Path(out) / "_build"
     leaks = find_leaks(site, distinctive_fragments(*solutions_and_rest(src)))
     pages = [p for p in sorted(site.rglob("*.html")) if "_static" not in p.parts]
-    shown = [str(p.relative_to(site)) for p in pages if 'class="solution' in p.read_text(errors="replace")]
+    shown = [str(p.relative_to(site)) for p in pages if 'class="solution' in p.read_text("utf-8", "replace")]
     return leaks | ({"<a rendered solution admonition>": shown} if shown else {})
 
 

@@ -5,7 +5,8 @@
   once, and through it :func:`toc_documents`, the one walk of ``_toc.yml``
   (sphinx-external-toc's parser: root, parts, chapters and sections) that every
   test uses (import them with ``from tests.conftest import ...``);
-- :func:`exercise_labels` of a MyST text (markdown-it-py, as the script).
+- :func:`exercise_labels` of a MyST text (markdown-it-py, as the script);
+- :func:`answer_modules`, the modules that register exercise answers.
 """
 
 import functools
@@ -23,8 +24,6 @@ from types import ModuleType
 
 import numpy as np
 import pytest
-from markdown_it import MarkdownIt
-from mdit_py_plugins.colon_fence import colon_fence_plugin
 
 from bikelib import BenchmarkParameters, benchmark
 
@@ -42,7 +41,7 @@ def student_edition() -> ModuleType:
 
 
 def toc_files() -> list[str]:
-    """Every document of the book's ``_toc.yml`` as written there (no suffix), root first."""
+    """Every document of the book's ``_toc.yml`` that has a source, without suffix, root first."""
     return [str(p.with_suffix("")) for p in toc_documents()]
 
 
@@ -57,13 +56,20 @@ def exercise_labels(text: str) -> list[str]:
     >>> exercise_labels("```{exercise}\\n:label: ex-a\\nQ\\n```")
     ['ex-a']
     """
-    tokens = MarkdownIt("commonmark").use(colon_fence_plugin).parse(text)
+    tokens = student_edition()._MYST.parse(text)  # the script's parser: CommonMark and colon fences
     return [
         m[1]
         for tok in tokens
         if re.match(r"\{exercise(-start)?\}", tok.info.strip())
         for m in re.finditer(r"^:label:\s*(\S+)\s*$", tok.content, re.M)
     ]
+
+
+def answer_modules() -> list[str]:
+    """The modules of ``bikelib.exercises`` that register answers, from the registry itself."""
+    from bikelib import exercises
+
+    return sorted({exercises._REGISTRY[label].compute.__module__ for label in exercises.labels()})
 
 
 def toc_notebooks() -> list[str]:

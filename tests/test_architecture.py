@@ -74,6 +74,24 @@ def test_a_module_imports_only_modules_above_it(module):
     )
 
 
+def private_imports() -> list[str]:
+    """``file: name`` for every private name (``_x``, not a dunder) one module of bikelib imports from another."""
+    found = []
+    for file in sorted(LIBRARY.rglob("*.py")):
+        for node in ast.walk(ast.parse(file.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and (
+                node.level > 0 or (node.module or "").startswith("bikelib")
+            ):
+                names = [a.name for a in node.names if a.name.startswith("_") and not a.name.startswith("__")]
+                found += [f"{file.relative_to(LIBRARY)}: {name}" for name in names]
+    return found
+
+
+def test_no_module_imports_a_private_name_of_another():
+    """A function another module uses is public (CONTRIBUTING.md), with a docstring and a doctest."""
+    assert private_imports() == []
+
+
 def test_the_import_walk_sees_relative_and_lazy_imports():
     assert imported_modules("stable_speeds") == {"model", "parameters", "validation"}
     assert "plotting" in imported_modules("javascript")  # imported inside a function

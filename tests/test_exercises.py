@@ -12,7 +12,7 @@ import pytest
 
 from bikelib import benchmark, exercises, stable_speed_range
 from bikelib.exercises import _REGISTRY, check, register_answer
-from tests.conftest import ROOT, exercise_labels, student_edition
+from tests.conftest import ROOT, answer_modules, exercise_labels, student_edition
 
 
 @pytest.fixture
@@ -115,22 +115,34 @@ def _readable_text(module: types.ModuleType) -> str:
     return "\n".join(docs + re.findall(r"#.*", inspect.getsource(module)))
 
 
+def _revealed(value: np.ndarray, text: str, integers: bool) -> list[str]:
+    """The printed forms of an answer (each part, real and imaginary) that occur in ``text`` as numbers
+    of their own; ``integers``: also a whole-number answer as a bare integer (in a short text)."""
+    found = []
+    for x in np.ravel(value):
+        for part in {abs(float(x.real)), abs(float(x.imag))} - {0.0}:
+            forms = _shown_forms(part) | ({f"{part:.0f}"} if integers and part.is_integer() else set())
+            found += [f for f in forms if re.search(rf"(?<![\d.]){re.escape(f)}(?!\d)", text)]
+    return found
+
+
 def test_the_printed_forms_are_what_a_reader_would_recognise():
     assert {"4.29", "4.292", "4.2924", "4.292383"} <= _shown_forms(4.2923825363)
     assert "0.0755" in _shown_forms(0.07552) and "0.08" not in _shown_forms(0.07552)
     assert "5" not in _shown_forms(5.0) and "5.00" in _shown_forms(5.0)
+    assert _revealed(np.array(15.0), "k = 15 here", integers=True) == ["15"]
+    assert _revealed(np.array(15.0), "k = 15 here", integers=False) == []
+    assert _revealed(np.array([8.0, 12.0]), "(8, 12)", integers=True) == ["8", "12"]
+    assert _revealed(np.array(4.2923825), "v = 4.2924 m/s, not 14.29", integers=True) == ["4.2924"]
 
 
-ANSWER_MODULES = sorted({_REGISTRY[label].compute.__module__ for label in exercises.labels()})
+ANSWER_MODULES = answer_modules()
 
 
 def test_every_answer_is_finite_and_its_hint_does_not_give_it_away():
     for label, value in _answers().items():
         assert np.all(np.isfinite(value)), label
-        for x in np.ravel(value):
-            for part in (x.real, x.imag):
-                shown = [s for s in _shown_forms(abs(float(part))) if s in _REGISTRY[label].hint]
-                assert not shown, (label, _REGISTRY[label].hint)
+        assert not _revealed(value, _REGISTRY[label].hint, integers=True), (label, _REGISTRY[label].hint)
 
 
 def test_answers_live_in_the_chapter_modules():
@@ -141,21 +153,22 @@ def test_answers_live_in_the_chapter_modules():
 
 @pytest.mark.parametrize("module_name", ANSWER_MODULES)
 def test_docstrings_and_comments_do_not_reveal_the_answers(module_name):
-    """No answer appears in its module's docstrings or comments, in any of the usual printed forms."""
+    """No answer appears in its module's docstrings or comments, in any of the usual printed forms
+    (whole numbers aside: a docstring may well say 5 m/s of something else)."""
     text = _readable_text(importlib.import_module(module_name))
     for label, value in _answers().items():
-        if _REGISTRY[label].compute.__module__ != module_name:
-            continue
-        for x in np.ravel(value):
-            for part in {abs(float(x.real)), abs(float(x.imag))} - {0.0}:
-                for shown in _shown_forms(part):
-                    assert not re.search(rf"(?<![\d.]){re.escape(shown)}(?!\d)", text), (label, shown)
+        if _REGISTRY[label].compute.__module__ == module_name:
+            assert not _revealed(value, text, integers=False), label
 
 
 @pytest.mark.parametrize("module_name", ANSWER_MODULES)
 def test_no_doctest_of_an_answer_shows_a_number(module_name):
-    """The examples of the answers' functions print True, False, a shape or check's refusal, never a value."""
-    for label in exercises.labels():
+    """The examples of the answers' functions print True, False, a shape or check's refusal, never a
+    value: not even a whole-number answer as a shape."""
+    truth_or_shape = (
+        r"True|False|\((\d+|True|False)(, (\d+|True|False))*,?\)|\(\(\d+(, \d+)*,?\), (True|False)\)"
+    )
+    for label, value in _answers().items():
         compute = _REGISTRY[label].compute
         if compute.__module__ != module_name:
             continue
@@ -163,8 +176,8 @@ def test_no_doctest_of_an_answer_shows_a_number(module_name):
         assert outputs, f"{label}: {compute.__name__} has no example"
         for out in outputs:
             refusal = re.fullmatch(r"Not yet: .* is off by \.\.\. Hint: \.\.\.", out)
-            shapes_and_truths = re.fullmatch(r"[()\d, ]*", re.sub(r"True|False", "", out))
-            assert refusal or shapes_and_truths, (label, out)
+            assert refusal or re.fullmatch(truth_or_shape, out), (label, out)
+            assert refusal or not _revealed(value, out, integers=True), (label, out)
 
 
 # -- the registry and the book agree ---------------------------------------------------
