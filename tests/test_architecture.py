@@ -44,6 +44,8 @@ def imported_modules(module: str) -> set[str]:
                 if node.level - depth == 1:  # relative to bikelib itself
                     parts = (node.module or "").split(".")
                     found |= {parts[0]} if node.module else {alias.name for alias in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.module == "bikelib":  # from bikelib import model
+                found |= {alias.name for alias in node.names}
             elif isinstance(node, (ast.Import, ast.ImportFrom)):
                 names = [node.module] if isinstance(node, ast.ImportFrom) else [a.name for a in node.names]
                 found |= {n.split(".")[1] for n in names if n and n.startswith("bikelib.")}
