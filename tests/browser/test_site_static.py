@@ -264,9 +264,13 @@ def test_api_page_documents_every_public_function_with_its_doctests(site):
     documented = set(re.findall(r'<dt class="sig sig-object py" id="([^"]+)"', html))
     missing = [n for n in public_callables() if n not in documented]
     assert not missing, f"add these to book/api.md (automodule): {missing}"
-    chunks = dict(
-        re.findall(r'<dt class="sig sig-object py" id="([^"]+)">(.*?)(?=<dt class="sig|$)', html, re.S)
-    )
+    # an object's part of the page runs to the next object that is not one of its members (the
+    # attributes of a class's Attributes section come before its Examples)
+    starts = [(m.start(), m[1]) for m in re.finditer(r'<dt class="sig sig-object py" id="([^"]+)"', html)]
+    chunks = {}
+    for k, (start, name) in enumerate(starts):
+        ends = [pos for pos, other in starts[k + 1 :] if not other.startswith(f"{name}.")]
+        chunks[name] = html[start : ends[0] if ends else len(html)]
     without = []
     for name in public_callables():
         module, _, attr = name.rpartition(".")
