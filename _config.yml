@@ -109,6 +109,8 @@ sphinx:
     html_static_path: [_mathjax/site, book/_static]
     # book/_static/book.css: long output lines wrap, wide equations scroll
     html_css_files: [book.css]
+    # book/_static/scroll_hint.js: a wide equation or table says that it scrolls (phones)
+    html_js_files: [scroll_hint.js]
     mathjax_path: mathjax/tex-mml-chtml.js
     # No widget manager or require.js from CDNs: readers of the static site
     # see static figures.

@@ -364,7 +364,7 @@ _TEMPLATE = """\
 """
 
 
-def site_constants() -> dict[str, float | dict[str, float] | dict[str, str] | list[list[float]]]:
+def site_constants() -> dict[str, object]:
     """Data of the library that the site's explorer shows: the benchmark, the thesis' masses, colours.
 
     Returns
@@ -374,16 +374,25 @@ def site_constants() -> dict[str, float | dict[str, float] | dict[str, str] | li
         ``thesis_table_2``: the thesis' printed stable ranges by rear frame mass
         (:data:`bikelib.thesis.THESIS_TABLE_2`) as ``[[mB, start, end], ...]``;
         ``mode_colors``: :data:`bikelib.plotting.MODE_COLORS` as ``#rrggbb``;
-        ``max_speed``: :data:`bikelib.validation.MAX_SPEED` [m/s].
+        ``max_speed``: :data:`bikelib.validation.MAX_SPEED` [m/s];
+        ``controls``: the sliders of :data:`bikelib.explorer.CONTROLS`, each
+        with its ``default`` (the benchmark's value);
+        ``speeds``: the plots' speeds (:data:`bikelib.explorer.EXPLORER_SPEEDS`)
+        as ``[first, last, count]`` [m/s].
 
     Examples
     --------
     >>> c = site_constants()
     >>> c["benchmark"]["mB"], [row[0] for row in c["thesis_table_2"]], c["mode_colors"]["weave"]
     (85.0, [50.0, 85.0, 180.0], '#d62728')
+    >>> c["controls"][0]["key"], c["controls"][0]["default"], c["speeds"]
+    ('mB', 85.0, [0.0, 10.0, 201])
     """
+    from dataclasses import asdict
+
     from matplotlib.colors import to_hex
 
+    from .explorer import CONTROLS, EXPLORER_SPEEDS, control_values
     from .plotting import MODE_COLORS
     from .thesis import THESIS_TABLE_2
     from .validation import MAX_SPEED
@@ -393,6 +402,8 @@ def site_constants() -> dict[str, float | dict[str, float] | dict[str, str] | li
         "thesis_table_2": [[m, lo, hi] for m, (lo, hi) in THESIS_TABLE_2.items()],
         "mode_colors": {k: to_hex(c) for k, c in MODE_COLORS.items()},
         "max_speed": MAX_SPEED,
+        "controls": [{**asdict(c), "default": control_values(benchmark())[c.key]} for c in CONTROLS],
+        "speeds": [float(EXPLORER_SPEEDS[0]), float(EXPLORER_SPEEDS[-1]), len(EXPLORER_SPEEDS)],
     }
 
 

@@ -91,12 +91,62 @@ SPEED_STYLES: dict[str, dict[str, Any]] = {
 }
 
 
+#: What a notebook shows a figure as, inside :func:`style`: SVG, with real text.
+NOTEBOOK_FIGURE_FORMATS = ("svg",)
+
+#: The MIME types of IPython's figure formats, whose printers :func:`style` saves and restores.
+_FIGURE_MIME_TYPES = ("image/png", "image/jpeg", "image/svg+xml", "application/pdf")
+
+
+@contextlib.contextmanager
+def _notebook_figure_formats() -> Iterator[None]:
+    """Inside an IPython kernel, show figures as :data:`NOTEBOOK_FIGURE_FORMATS` while the block runs.
+
+    This is what ``%config InlineBackend.figure_formats = ["svg"]`` does, for
+    the block only: IPython's figure printers are saved first and put back
+    when the block ends. Outside IPython it does nothing.
+    """
+    try:
+        from IPython import get_ipython
+    except ImportError:  # matplotlib without IPython: nothing to configure
+        yield
+        return
+    shell = get_ipython()
+    formatter = getattr(shell, "display_formatter", None)
+    if formatter is None:  # plain Python, or an IPython without rich display
+        yield
+        return
+    from IPython.core.pylabtools import select_figure_formats
+    from matplotlib.figure import Figure
+
+    printers = {
+        mime: formatter.formatters[mime] for mime in _FIGURE_MIME_TYPES if mime in formatter.formatters
+    }
+    saved = {mime: printer.type_printers.get(Figure) for mime, printer in printers.items()}
+    try:
+        from matplotlib_inline.config import InlineBackend
+
+        options = dict(InlineBackend.instance().print_figure_kwargs)
+    except ImportError:  # no inline backend: matplotlib's defaults
+        options = {}
+    select_figure_formats(shell, set(NOTEBOOK_FIGURE_FORMATS), **options)
+    try:
+        yield
+    finally:
+        for mime, printer in printers.items():
+            printer.type_printers.pop(Figure, None)
+            if saved[mime] is not None:
+                printer.for_type(Figure, saved[mime])
+
+
 @contextlib.contextmanager
 def style() -> Iterator[None]:
     """Apply the book style inside a ``with`` block only.
 
     The rcParams of :data:`STYLE` hold inside the block; matplotlib's own
-    settings are restored when it ends (also on an error).
+    settings are restored when it ends (also on an error). In a notebook,
+    figures shown inside the block (``plt.show()``) are SVG with real text,
+    as on the site; IPython's own figure formats are restored after it.
 
     Yields
     ------
@@ -114,7 +164,7 @@ def style() -> Iterator[None]:
     """
     import matplotlib.pyplot as plt
 
-    with plt.rc_context(STYLE):  # type: ignore[arg-type]  # matplotlib types the keys as literals
+    with plt.rc_context(STYLE), _notebook_figure_formats():  # type: ignore[arg-type]  # matplotlib types the keys as literals
         yield
 
 
@@ -711,7 +761,7 @@ def animate_motion(
     >>> from bikelib import benchmark
     >>> t = np.linspace(0.0, 0.2, 3)
     >>> anim = animate_motion(benchmark(), t, 0.1 * t, 0.2 * t, figsize=(3.5, 1.5), dpi=50)
-    >>> animation_html(anim).count("data:image/png")  # one frame per time
+    >>> animation_html(anim, alt="the bicycle weaving, from behind").count("data:image/png")  # one frame per time
     3
     """
     if not (len(t) == len(phi) == len(delta)):
@@ -752,18 +802,21 @@ _CONTROL_SYMBOLS = {
 }
 
 
-def animation_html(anim: Animation, **options: Any) -> str:
+def animation_html(anim: Animation, *, alt: str, **options: Any) -> str:
     """An animation as self-contained HTML: ``anim.to_jshtml()`` without any web fetch.
 
     Matplotlib's player links an icon font from a CDN; this replaces the link
     and the icons by plain characters, so that the page works offline. The
     frames are PNG images at the figure's own dpi (not ``savefig.dpi``), so
-    their size in pixels is the one chosen in :func:`animate_motion`.
+    their size in pixels is the one chosen in :func:`animate_motion`. The
+    frame's image carries ``alt`` as its text alternative.
 
     Parameters
     ----------
     anim
         A :class:`matplotlib.animation.Animation`, e.g. from :func:`animate_motion`.
+    alt
+        What the animation shows, in words (the frame image's alt text).
     **options
         Passed on to ``to_jshtml`` (e.g. ``default_mode="loop"``).
 
@@ -772,22 +825,33 @@ def animation_html(anim: Animation, **options: Any) -> str:
     str
         HTML with the frames embedded.
 
+    Raises
+    ------
+    ValueError
+        If ``alt`` is not a description in words.
+
     Examples
     --------
     >>> from bikelib import benchmark
     >>> t = np.linspace(0.0, 0.1, 2)
     >>> anim = animate_motion(benchmark(), t, 0.1 * t, 0.2 * t, figsize=(3.5, 1.5), dpi=50)
-    >>> html = animation_html(anim, default_mode="loop")
+    >>> html = animation_html(anim, alt="The bicycle from behind, leaning", default_mode="loop")
     >>> "font-awesome" in html, "&#x25B6;" in html  # no icon font, plain triangles
     (False, True)
+    >>> 'alt="The bicycle from behind, leaning"' in html
+    True
     """
+    import html as html_text
     import re
 
     import matplotlib as mpl
 
     with mpl.rc_context({"savefig.dpi": "figure"}):
         jshtml = anim.to_jshtml(**options)
+    if not isinstance(alt, str) or len(alt.split()) < 3:
+        raise ValueError(f"alt = {alt!r}: say in words what the animation shows (at least three words)")
     html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", jshtml)
+    html = re.sub(r"<img id=", f'<img alt="{html_text.escape(alt)}" id=', html, count=1)
     return re.sub(
         r'<i class="fa (fa-[a-z-]+(?: fa-flip-horizontal)?)"></i>',
         lambda m: _CONTROL_SYMBOLS.get(m.group(1), "?"),

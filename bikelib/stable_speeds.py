@@ -16,7 +16,8 @@ bicycles at once; :func:`stable_speed_intervals` and
 
 from __future__ import annotations
 
-from typing import NamedTuple
+import math
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -50,12 +51,33 @@ class StableSpeedRange(NamedTuple):
     (4.2924, 6.0243)
     >>> StableSpeedRange(2.0, float("inf"))
     StableSpeedRange(v_weave=2.0, v_capsize=inf)
+
+    Printed, it reads as part of a sentence (four decimals; a format spec
+    such as ``f"{r:.2f}"`` sets the numbers' own):
+
+    >>> print(f"self-stable {r}")
+    self-stable from 4.2924 to 6.0243 m/s
+    >>> f"self-stable {StableSpeedRange(2.0, float('inf')):.1f}"
+    'self-stable above 2.0 m/s'
     """
 
     v_weave: float
     """The lower bound [m/s], where the weave mode becomes stable (a Hopf bifurcation)."""
     v_capsize: float
     """The upper bound [m/s], where the capsize mode becomes unstable (``inf`` if never)."""
+
+    def __format__(self, spec: str) -> str:
+        number = spec or ".4f"
+        if math.isinf(self.v_capsize):
+            return f"above {self.v_weave:{number}} m/s"
+        return f"from {self.v_weave:{number}} to {self.v_capsize:{number}} m/s"
+
+    def __str__(self) -> str:
+        return format(self)
+
+    def _repr_pretty_(self, printer: Any, cycle: bool) -> None:
+        """How IPython shows the range as a cell's last value: as :meth:`__str__` reads."""
+        printer.text(f"self-stable {self}")
 
 
 def hurwitz_polynomials(p: Bicycle) -> np.ndarray:

@@ -89,12 +89,15 @@ def solution_cells(nb: nbformat.NotebookNode) -> list[int]:
 def lint_notebook(nb: nbformat.NotebookNode, name: str = "notebook") -> list[str]:
     """Breaches of CONTRIBUTING.md's solution convention, each naming notebook and cell: a cell of a
     solution (a ``{solution}``, or ``{solution-start}`` to ``{solution-end}``) without the tag ``solution``,
-    a tagged cell outside the solutions, an unclosed ``{solution-start}``."""
+    a tagged cell outside the solutions, an unclosed ``{solution-start}``. A markdown cell tagged
+    ``remove-cell`` too (JupyterLab's gate around a solution, ``scripts/jupyterlab_cells.py``) never
+    reaches the site and goes with the solution, so it may stand just outside one."""
     problems, open_at, tagged_cells = [], None, solution_cells(nb)
     for i, cell in enumerate(nb.cells):
         md = cell.cell_type == "markdown"
         names = [n for n, *_ in directives(cell.source) if md and n.startswith("solution")]
-        inside, tagged = bool(names) or open_at is not None, i in tagged_cells
+        gate = md and "remove-cell" in cell.metadata.get("tags", [])
+        inside, tagged = bool(names) or open_at is not None or (gate and i in tagged_cells), i in tagged_cells
         if inside != tagged:
             where = "is part of a solution but is not tagged {!r}" if inside else "is tagged {!r} but is not"
             problems.append(f"{name}: cell {i} {where.format(TAG)}" + " inside a solution" * tagged)

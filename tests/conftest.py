@@ -31,13 +31,23 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @functools.cache
-def student_edition() -> ModuleType:
-    """``scripts/student_edition.py`` (a script, not a package), imported once by its path."""
-    spec = importlib.util.spec_from_file_location("student_edition", ROOT / "scripts" / "student_edition.py")
+def script(name: str) -> ModuleType:
+    """``scripts/<name>.py`` (a script, not a package), imported once by its path."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module  # dataclasses look their module up here
     spec.loader.exec_module(module)
     return module
+
+
+def student_edition() -> ModuleType:
+    """``scripts/student_edition.py``, imported once."""
+    return script("student_edition")
+
+
+def jupyterlab_cells() -> ModuleType:
+    """``scripts/jupyterlab_cells.py``, imported once."""
+    return script("jupyterlab_cells")
 
 
 def toc_files() -> list[str]:

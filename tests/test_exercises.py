@@ -36,17 +36,25 @@ def demo():
 
 
 def test_right_answer_is_accepted(demo, capsys):
-    assert check("ex-test-weave-speed", demo * (1 + 5e-4)) is True
-    out = capsys.readouterr().out
+    feedback = check("ex-test-weave-speed", demo * (1 + 5e-4))
+    assert feedback.correct is True and bool(feedback) is True
+    assert capsys.readouterr().out == "", "check() returns its feedback and prints nothing"
+    out = repr(feedback)
     assert out.startswith("Correct: ex-test-weave-speed = ") and "within 0.1 %" in out
 
 
 def test_wrong_answer_gives_the_hint_and_never_the_value(demo, capsys):
-    assert check("ex-test-weave-speed", 5.0) is False
-    out = capsys.readouterr().out
-    assert out == (
-        "Not yet: 5 m/s for ex-test-weave-speed is off by more than 0.1 %. "
-        "Hint: find where the weave eigenvalues cross the imaginary axis.\n"
+    feedback = check("ex-test-weave-speed", 5.0)
+    assert feedback.correct is False and not feedback
+    out = repr(feedback)
+    assert (
+        out
+        == str(feedback)
+        == feedback.message
+        == (
+            "Not yet: 5 m/s for ex-test-weave-speed is off by more than 0.1 %. "
+            "Hint: find where the weave eigenvalues cross the imaginary axis."
+        )
     )
     digits = set(re.findall(r"\d+(?:\.\d+)?", out))
     for shown in (f"{demo:.6g}", f"{demo:.4g}", f"{demo:.3g}", f"{demo:.2f}", f"{demo:.1f}"):
@@ -54,13 +62,13 @@ def test_wrong_answer_gives_the_hint_and_never_the_value(demo, capsys):
 
 
 def test_non_finite_answers_are_wrong(demo, capsys):
-    assert check("ex-test-weave-speed", float("nan")) is False
-    assert check("ex-test-weave-speed", np.inf) is False
+    assert check("ex-test-weave-speed", float("nan")).correct is False
+    assert check("ex-test-weave-speed", np.inf).correct is False
 
 
 def test_complex_answers(demo, capsys):
-    assert check("ex-test-eigs", [1 + 2j, 1 - 2j]) is True
-    assert check("ex-test-eigs", [1 + 2j, 1 + 2j]) is False
+    assert check("ex-test-eigs", [1 + 2j, 1 - 2j]).correct is True
+    assert check("ex-test-eigs", [1 + 2j, 1 + 2j]).correct is False
 
 
 def test_bad_input_is_refused_by_name(demo):

@@ -11,11 +11,14 @@ from __future__ import annotations
 import ast
 import builtins
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import nbformat
 import pytest
 
-from tests.conftest import ROOT, toc_notebooks
+from tests.conftest import ROOT, jupyterlab_cells, toc_notebooks
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -248,3 +251,49 @@ def test_solutions_are_tagged_and_collapsed_in_jupyterlab(path):
         if ends:
             inside = False
     assert not problems, f"{path.name}:\n" + "\n".join(problems)
+
+
+def test_every_notebook_has_its_jupyterlab_cells():
+    """The numbering and the solutions' gates that JupyterLab reads are in place
+    (``scripts/jupyterlab_cells.py`` writes them; a new exercise needs a run)."""
+    stale = [
+        path.name
+        for path, chapter in jupyterlab_cells().notebooks(ROOT).items()
+        if jupyterlab_cells().with_jupyterlab_cells(nb := nbformat.read(path, as_version=4), chapter) != nb
+    ]
+    assert not stale, f"{stale}: run python scripts/jupyterlab_cells.py"
+
+
+def test_the_gate_check_sees_a_missing_gate():
+    """Positive control: a solution without its gate, or a chapter without its numbering, is stale."""
+    lab = jupyterlab_cells()
+    nb = nbformat.read(ROOT / "notebooks" / "02_linear_model.ipynb", as_version=4)
+    assert lab.with_jupyterlab_cells(nb, 2) == nb
+    nb.cells = [c for c in nb.cells if c.source.strip() != lab.GATE_OPEN]
+    assert lab.with_jupyterlab_cells(nb, 2) != nb
+    assert lab.with_jupyterlab_cells(lab.with_jupyterlab_cells(nb, 2), 3) != lab.with_jupyterlab_cells(nb, 2)
+
+
+def test_chapter_files_are_named_by_their_chapter_number():
+    """``NN_topic.ipynb`` is chapter NN of the site; unnumbered pages have no number."""
+    numbers = jupyterlab_cells().chapter_numbers(ROOT)
+    wrong = []
+    for name in toc_notebooks():
+        prefix = re.match(r"(\d+)_", Path(name).name)
+        number = numbers.get(name)
+        if (int(prefix[1]) if prefix else None) != number:
+            wrong.append(f"{name}: chapter {number}, file number {prefix[1] if prefix else None}")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_jupyterlab_and_jupyterlab_myst_declare_each_other_compatible():
+    """``jupyter labextension list`` marks an extension built for another JupyterLab 'not compatible'."""
+    out = subprocess.run(
+        [sys.executable, "-m", "jupyterlab.labextensions", "list"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    text = re.sub(r"\x1b\[[0-9;]*m", "", out.stdout + out.stderr)
+    assert re.search(r"jupyterlab-myst v[\d.]+ enabled OK", text), text
+    assert "not compatible" not in text, text

@@ -53,3 +53,27 @@ def test_eigenvalue_plot_shades_a_band_that_never_ends():
     (band,) = ax.patches
     assert band.get_x() == 4.0 and band.get_x() + band.get_width() == SPEEDS[-1]
     plt.close(fig)
+
+
+def test_style_shows_figures_as_svg_in_ipython_and_restores_the_formats():
+    """In a notebook the style shows figures as SVG (no ``%config`` cell), for its block only."""
+    from IPython.core.interactiveshell import InteractiveShell
+    from matplotlib.figure import Figure
+
+    shell = InteractiveShell.instance()
+    formatters = shell.display_formatter.formatters
+    try:
+        from IPython.core.pylabtools import select_figure_formats
+
+        select_figure_formats(shell, {"png"})
+        with style():
+            fig = Figure()
+            fig.add_subplot().plot([0, 1])
+            data, _ = shell.display_formatter.format(fig)
+        assert "image/svg+xml" in data and "image/png" not in data
+        assert "<text" in data["image/svg+xml"]  # real text (svg.fonttype none), not paths
+        data, _ = shell.display_formatter.format(fig)
+        assert "image/png" in data and "image/svg+xml" not in data, "the formats before the block come back"
+        assert Figure not in formatters["image/svg+xml"].type_printers
+    finally:
+        InteractiveShell.clear_instance()

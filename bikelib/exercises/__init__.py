@@ -15,10 +15,8 @@ cannot silently claim the same exercise.
 <function <lambda> at ...>
 >>> check("ex-demo-total-mass", 94.0)
 Correct: ex-demo-total-mass = 94 kg is right (within 0.1 %).
-True
 >>> check("ex-demo-total-mass", 90.0)
 Not yet: 90 kg for ex-demo-total-mass is off by more than 0.1 %. Hint: add the four masses.
-False
 >>> del _REGISTRY["ex-demo-total-mass"]  # the demo is not an exercise of the book
 """
 
@@ -32,7 +30,45 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["check", "register_answer", "answer", "labels"]
+__all__ = ["check", "Feedback", "register_answer", "answer", "labels"]
+
+
+@dataclass(frozen=True)
+class Feedback:
+    """What :func:`check` tells a student: true when the answer is right.
+
+    A notebook shows it as its message, once (a cell ending in ``check(...)``
+    prints no stray ``True``); ``if check(...)`` and ``assert check(...)``
+    read it as a boolean.
+
+    Attributes
+    ----------
+    label : str
+        The exercise's label (``ex-...``).
+    correct : bool
+        Whether the answer is right within the exercise's tolerance.
+    message : str
+        One line of feedback, without the expected value.
+
+    Examples
+    --------
+    >>> Feedback("ex-demo", True, "Correct: ex-demo = 1 is right (within 0.1 %).")
+    Correct: ex-demo = 1 is right (within 0.1 %).
+    >>> bool(Feedback("ex-demo", False, "Not yet."))
+    False
+    """
+
+    label: str
+    correct: bool
+    message: str
+
+    def __bool__(self) -> bool:
+        return self.correct
+
+    def __repr__(self) -> str:
+        return self.message
+
+    __str__ = __repr__
 
 
 @dataclass(frozen=True)
@@ -149,7 +185,6 @@ def answer(
     ...     return 1.5
     >>> check("ex-demo-wheelbase", 1.2)
     Not yet: 1.2 m for ex-demo-wheelbase is off by more than 0.1 %. Hint: read it from the parameters.
-    False
     >>> del _REGISTRY["ex-demo-wheelbase"]  # the demo is not an exercise of the book
     """
 
@@ -211,11 +246,11 @@ def _as_numbers(value: ArrayLike, label: str, kind: type) -> np.ndarray:
     return numbers.real.astype(float) if kind is float else numbers
 
 
-def check(label: str, value: ArrayLike) -> bool:
+def check(label: str, value: ArrayLike) -> Feedback:
     """Tell a student whether ``value`` answers exercise ``label``; never reveal it.
 
-    Prints one line of feedback and returns ``True`` if correct. The
-    feedback repeats the student's value, the tolerance and, if the answer is
+    Returns one line of feedback, which a notebook shows and which is true
+    if the answer is correct. The feedback repeats the student's value, the tolerance and, if the answer is
     wrong, the exercise's hint; it never contains the expected value.
 
     Parameters
@@ -229,8 +264,9 @@ def check(label: str, value: ArrayLike) -> bool:
 
     Returns
     -------
-    bool
-        Whether the answer is right within the exercise's tolerance.
+    Feedback
+        The feedback; ``bool(feedback)`` tells whether the answer is right
+        within the exercise's tolerance.
 
     Raises
     ------
@@ -249,9 +285,10 @@ def check(label: str, value: ArrayLike) -> bool:
     <function <lambda> at ...>
     >>> check("ex-demo-speed", 4.0)
     Not yet: 4 m/s for ex-demo-speed is off by more than 1 %. Hint: read it off the graph.
-    False
-    >>> check("ex-demo-speed", 5.02)
+    >>> feedback = check("ex-demo-speed", 5.02)
+    >>> feedback
     Correct: ex-demo-speed = 5.02 m/s is right (within 1 %).
+    >>> bool(feedback)
     True
     >>> del _REGISTRY["ex-demo-speed"]  # the demo is not an exercise of the book
     """
@@ -270,9 +307,9 @@ def check(label: str, value: ArrayLike) -> bool:
     ok = bool(np.all(np.isfinite(given)) and np.allclose(given, expected, rtol=entry.rtol, atol=entry.atol))
     tol = f"{100 * entry.rtol:.2g} %" if entry.rtol else f"{entry.atol:g} {entry.unit}".strip()
     if ok:
-        print(f"Correct: {label} = {_fmt(given, entry.unit)} is right (within {tol}).")
+        message = f"Correct: {label} = {_fmt(given, entry.unit)} is right (within {tol})."
     else:
-        print(
+        message = (
             f"Not yet: {_fmt(given, entry.unit)} for {label} is off by more than {tol}. Hint: {entry.hint}."
         )
-    return ok
+    return Feedback(label, ok, message)

@@ -3,7 +3,6 @@
 >>> from bikelib.exercises import check
 >>> check("ex-front-spin", 5.0)  # doctest: +ELLIPSIS
 Not yet: 5 m/s for ex-front-spin is off by ... Hint: ...
-False
 """
 
 from __future__ import annotations

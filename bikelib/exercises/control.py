@@ -3,7 +3,7 @@
 Each answer is computed with :mod:`bikelib`, never typed in; students check
 theirs with :func:`bikelib.exercises.check`. The examples below show the kind
 of answer (a number, a row of gains), never its value: the values are
-asserted in ``tests/test_exercises_chapters_9_13.py``.
+asserted in ``tests/test_exercises_chapters_10_14.py``.
 """
 
 from __future__ import annotations

@@ -8,7 +8,6 @@ each answer with an independent computation or a published value.
 >>> from bikelib.exercises import check
 >>> check("ex-mass-entry-by-hand", 80.0)  # doctest: +ELLIPSIS
 Not yet: 80 kg m^2 for ex-mass-entry-by-hand is off by ... Hint: ...
-False
 """
 
 from __future__ import annotations
@@ -283,7 +282,6 @@ def capsize_speed_from_stiffness() -> float:
     >>> from bikelib.exercises import check
     >>> check("ex-capsize-from-stiffness", 5.0)  # doctest: +ELLIPSIS
     Not yet: 5 m/s for ex-capsize-from-stiffness is off by ... Hint: ...
-    False
     """
     return float(stable_range_batch(benchmark())[1])
 
@@ -300,7 +298,6 @@ def thesis_front_height() -> float:
     >>> from bikelib.exercises import check
     >>> check("ex-thesis-front-height", 0.5)  # doctest: +ELLIPSIS
     Not yet: 0.5 m for ex-thesis-front-height is off by ... Hint: ...
-    False
     """
     return float(-thesis_quantities(benchmark(), ["zA"])["zA"])
 

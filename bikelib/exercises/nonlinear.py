@@ -3,7 +3,7 @@
 The nonlinear model is derived on first use (a few seconds), so it is imported
 only when an answer is checked, not when the exercises are loaded. The
 examples show the kind of answer, never its value or sign: the values are
-asserted in ``tests/test_exercises_chapters_9_13.py``.
+asserted in ``tests/test_exercises_chapters_10_14.py``.
 """
 
 from __future__ import annotations

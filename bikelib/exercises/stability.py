@@ -8,7 +8,6 @@ answer with an independent computation or a published value.
 >>> from bikelib.exercises import check
 >>> check("ex-trail-capsize", 0.0)  # doctest: +ELLIPSIS
 Not yet: 0 m/s for ex-trail-capsize is off by ... Hint: ...
-False
 """
 
 from __future__ import annotations
@@ -264,7 +263,6 @@ def weave_period() -> float:
     >>> from bikelib.exercises import check
     >>> check("ex-weave-period", 1.0)  # doctest: +ELLIPSIS
     Not yet: 1 s for ex-weave-period is off by ... Hint: ...
-    False
     """
     return float(2 * np.pi / characteristic_speeds(benchmark()).omega_weave)
 
@@ -324,7 +322,6 @@ def widest_range_tilt_deg() -> float:
     >>> from bikelib.exercises import check
     >>> check("ex-widest-tilt", 45.0)  # doctest: +ELLIPSIS
     Not yet: 45 deg for ex-widest-tilt is off by ... Hint: ...
-    False
     """
 
     def minus_width(lam: float) -> float:

@@ -6,42 +6,28 @@
   "use strict";
 
   const SVG = "http://www.w3.org/2000/svg";
-  const SPEEDS = Array.from({ length: 201 }, (_, i) => i * 0.05); // 0 to 10 m/s
-  const V_MAX = 10;
   const RE_RANGE = [-10, 10]; // [1/s]
-  const IM_RANGE = [0, 10];
+  const IM_RANGE = [0, 10]; // [rad/s]
 
-  // The controls: parameter (or derived quantity), label, unit, slider range, step, and how the
-  // shown value maps to the 26 parameters.
-  const CONTROLS = [
-    { key: "mB", label: "rear-frame mass", sym: "m<sub>B</sub>", unit: "kg", min: 30, max: 200, step: 0.5 },
-    { key: "c", label: "trail", sym: "c", unit: "m", min: -0.05, max: 0.3, step: 0.001 },
-    {
-      key: "lam",
-      label: "steer-axis tilt",
-      sym: "λ",
-      unit: "deg",
-      min: 0,
-      max: 45,
-      step: 0.1,
-      get: (p) => (p.lam * 180) / Math.PI,
-      set: (p, x) => ({ ...p, lam: (x * Math.PI) / 180 }),
-    },
-    { key: "w", label: "wheelbase", sym: "w", unit: "m", min: 0.6, max: 1.5, step: 0.005 },
-    {
-      key: "hB",
-      label: "rear-frame centre-of-mass height",
-      sym: "−z<sub>B</sub>",
-      unit: "m",
-      min: 0.3,
-      max: 1.4,
-      step: 0.005,
-      get: (p) => -p.zB,
-      set: (p, x) => ({ ...p, zB: -x }),
-    },
-    { key: "IRyy", label: "rear wheel spin inertia", sym: "I<sub>Ryy</sub>", unit: "kg m²", min: 0, max: 0.12, step: 0.001, spin: true },
-    { key: "IFyy", label: "front wheel spin inertia", sym: "I<sub>Fyy</sub>", unit: "kg m²", min: 0, max: 0.28, step: 0.001, spin: true },
-  ];
+  /** m_B as HTML: m<sub>B</sub>. */
+  const symbolHtml = (symbol) => symbol.replace(/_(\w+)/, "<sub>$1</sub>");
+
+  /** The sliders of the library's table (bikelib.explorer.CONTROLS, through site_constants()):
+   *  the value shown is scale * p[parameter]. */
+  function controlsOf(constants) {
+    return constants.controls.map((c) => ({
+      key: c.key,
+      label: c.label,
+      sym: symbolHtml(c.symbol),
+      unit: c.unit,
+      min: c.minimum,
+      max: c.maximum,
+      step: c.step,
+      spin: c.spin,
+      get: (p) => c.scale * p[c.parameter],
+      set: (p, x) => ({ ...p, [c.parameter]: x / c.scale }),
+    }));
+  }
 
   const fmt = (x, digits) => (Number.isFinite(x) ? x.toFixed(digits) : "∞");
 
@@ -71,12 +57,13 @@
 
   /** An x-y plot of speed against one part of the eigenvalues, with its static frame drawn once. */
   class Plot {
-    constructor(parent, id, title, ylabel, yRange, colors) {
+    constructor(parent, id, title, ylabel, yRange, colors, vMax) {
       this.W = 400;
-      this.H = 270;
-      this.m = { l: 46, r: 10, t: 26, b: 40 };
+      this.H = 280;
+      this.m = { l: 50, r: 12, t: 30, b: 48 };
+      this.vMax = vMax;
       this.yRange = yRange;
-      const wrap = el("div", { class: "bx-plot" }, parent);
+      const wrap = el("div", { class: `bx-plot bx-plot-${id}` }, parent);
       this.svg = svgEl("svg", { viewBox: `0 0 ${this.W} ${this.H}`, role: "img", "aria-labelledby": `${id}-title ${id}-desc`, id }, wrap);
       svgEl("title", { id: `${id}-title`, text: title }, this.svg);
       this.desc = svgEl("desc", { id: `${id}-desc` }, this.svg);
@@ -84,21 +71,21 @@
       svgEl("rect", { x: this.m.l, y: this.m.t, width: this.W - this.m.l - this.m.r, height: this.H - this.m.t - this.m.b }, clip);
       this.band = svgEl("rect", { class: "bx-band", y: this.m.t, height: this.H - this.m.t - this.m.b, x: 0, width: 0 }, this.svg);
       const axes = svgEl("g", { class: "bx-axes", "aria-hidden": "true" }, this.svg);
-      for (let v = 0; v <= V_MAX; v += 2) {
+      for (let v = 0; v <= vMax; v += 2) {
         const x = this.x(v);
         svgEl("line", { class: "bx-grid", x1: x, x2: x, y1: this.m.t, y2: this.H - this.m.b }, axes);
-        svgEl("text", { class: "bx-tick", x, y: this.H - this.m.b + 15, "text-anchor": "middle", text: String(v) }, axes);
+        svgEl("text", { class: "bx-tick", x, y: this.H - this.m.b + 18, "text-anchor": "middle", text: String(v) }, axes);
       }
       const [y0, y1] = yRange;
       const stepY = (y1 - y0) / 4 >= 5 ? 5 : 2.5;
       for (let y = y0; y <= y1 + 1e-9; y += stepY) {
         const yy = this.y(y);
         svgEl("line", { class: y === 0 ? "bx-zero" : "bx-grid", x1: this.m.l, x2: this.W - this.m.r, y1: yy, y2: yy }, axes);
-        svgEl("text", { class: "bx-tick", x: this.m.l - 6, y: yy + 4, "text-anchor": "end", text: String(y) }, axes);
+        svgEl("text", { class: "bx-tick", x: this.m.l - 6, y: yy + 5, "text-anchor": "end", text: String(y) }, axes);
       }
       svgEl("rect", { class: "bx-frame", x: this.m.l, y: this.m.t, width: this.W - this.m.l - this.m.r, height: this.H - this.m.t - this.m.b }, axes);
       svgEl("text", { class: "bx-label", x: (this.m.l + this.W - this.m.r) / 2, y: this.H - 6, "text-anchor": "middle", text: "speed v [m/s]" }, axes);
-      svgEl("text", { class: "bx-label", x: this.m.l, y: 16, text: ylabel }, axes);
+      svgEl("text", { class: "bx-label", x: this.m.l, y: 20, text: ylabel }, axes);
       const lines = svgEl("g", { "clip-path": `url(#${id}-clip)` }, this.svg);
       this.lines = {};
       for (const [name, style] of Object.entries(colors)) {
@@ -106,7 +93,7 @@
       }
     }
     x(v) {
-      return this.m.l + (v / V_MAX) * (this.W - this.m.l - this.m.r);
+      return this.m.l + (v / this.vMax) * (this.W - this.m.l - this.m.r);
     }
     y(value) {
       const [y0, y1] = this.yRange;
@@ -123,23 +110,26 @@
         this.band.setAttribute("width", 0);
         return;
       }
-      const x0 = this.x(Math.min(range[0], V_MAX));
-      const x1 = this.x(Math.min(range[1], V_MAX));
+      const x0 = this.x(Math.min(range[0], this.vMax));
+      const x1 = this.x(Math.min(range[1], this.vMax));
       this.band.setAttribute("x", x0.toFixed(2));
       this.band.setAttribute("width", Math.max(0, x1 - x0).toFixed(2));
     }
   }
 
-  /** The bicycle's side view, to scale (as bikelib.plotting.draw_bicycle draws it). */
+  /** The bicycle's side view, to scale (as bikelib.plotting.draw_bicycle draws it). Its labels
+   *  keep off each other and off the drawing at every slider position (tests/browser/test_explorer.py
+   *  checks the extremes of every slider): the dimensions sit below the ground, each on a row of
+   *  its own, and the tilt's label above the front wheel. */
   class Side {
     constructor(parent, id) {
       this.k = 190; // px per m
-      this.x0 = -0.45;
-      this.h1 = 1.6;
-      const W = 2.45 * this.k;
-      const H = 1.9 * this.k;
+      this.x0 = -0.45; // the left edge [m]
+      this.h1 = 1.75; // the top [m]
+      this.W = 2.45 * this.k;
+      this.H = (this.h1 + 0.4) * this.k;
       const wrap = el("div", { class: "bx-side" }, parent);
-      this.svg = svgEl("svg", { viewBox: `0 0 ${W} ${H}`, role: "img", "aria-labelledby": `${id}-title ${id}-desc`, id }, wrap);
+      this.svg = svgEl("svg", { viewBox: `0 0 ${this.W} ${this.H}`, role: "img", "aria-labelledby": `${id}-title ${id}-desc`, id }, wrap);
       svgEl("title", { id: `${id}-title`, text: "The bicycle to scale, seen from its right side" }, this.svg);
       this.desc = svgEl("desc", { id: `${id}-desc` }, this.svg);
       this.g = svgEl("g", {}, this.svg);
@@ -155,14 +145,15 @@
       parts.frame = svgEl("polyline", { class: "bx-rear-frame", fill: "none" }, this.g);
       parts.fork = svgEl("polyline", { class: "bx-fork", fill: "none" }, this.g);
       parts.height = svgEl("line", { class: "bx-dim-dotted" }, this.g);
-      parts.heightText = svgEl("text", { class: "bx-dim-text" }, this.g);
+      parts.heightText = svgEl("text", { class: "bx-dim-text bx-label-text", "data-label": "height" }, this.g);
       parts.w = svgEl("line", { class: "bx-dim", "marker-start": `url(#${id}-arrow)`, "marker-end": `url(#${id}-arrow)` }, this.g);
-      parts.wText = svgEl("text", { class: "bx-dim-text", "text-anchor": "middle" }, this.g);
-      parts.c = svgEl("line", { class: "bx-dim" }, this.g);
-      parts.cText = svgEl("text", { class: "bx-dim-text" }, this.g);
+      parts.wText = svgEl("text", { class: "bx-dim-text bx-label-text", "text-anchor": "middle", "data-label": "w" }, this.g);
+      parts.c = svgEl("line", { class: "bx-dim bx-dim-c" }, this.g);
+      parts.cEnds = [svgEl("line", { class: "bx-dim" }, this.g), svgEl("line", { class: "bx-dim" }, this.g)];
+      parts.cText = svgEl("text", { class: "bx-dim-text bx-label-text", "data-label": "c" }, this.g);
       parts.vertical = svgEl("line", { class: "bx-dim-dotted" }, this.g);
       parts.arc = svgEl("path", { class: "bx-dim", fill: "none" }, this.g);
-      parts.lamText = svgEl("text", { class: "bx-dim-text", "text-anchor": "middle" }, this.g);
+      parts.lamText = svgEl("text", { class: "bx-dim-text bx-label-text", "data-label": "lam" }, this.g);
       const defs = svgEl("defs", {}, this.svg);
       const marker = svgEl("marker", { id: `${id}-arrow`, viewBox: "0 0 10 10", refX: 5, refY: 5, markerWidth: 6, markerHeight: 6, orient: "auto-start-reverse" }, defs);
       svgEl("path", { d: "M 0 0 L 10 5 L 0 10 z", class: "bx-arrow" }, marker);
@@ -176,12 +167,63 @@
       const r = 0.04 * this.k;
       svgEl("circle", { r, class: "bx-com-disc" }, g);
       svgEl("path", { d: `M0 0 L${r} 0 A${r} ${r} 0 0 0 0 ${-r} Z M0 0 L${-r} 0 A${r} ${r} 0 0 0 0 ${r} Z`, class: "bx-com-fill" }, g);
-      const [dx, dy, anchor] = { B: [-r - 4, -r, "end"], H: [r + 4, -r, "start"], T: [r + 4, r + 14, "start"] }[label];
-      svgEl("text", { x: dx, y: dy, "text-anchor": anchor, text: label }, g);
+      g.label = svgEl("text", { class: "bx-label-text", "data-label": label, text: label }, g);
+      g.r = r;
       return g;
     }
+    /** Where a centre of mass's letter may go, relative to the mark: [dx, dy, anchor]. */
+    static spots(r) {
+      const out = [];
+      for (const d of [r + 4, r + 12, r + 24]) {
+        for (let k = 0; k < 12; k++) {
+          const a = (k * Math.PI) / 6; // 0 = to the right, counter-clockwise
+          const [cx, cy] = [Math.cos(a), -Math.sin(a)];
+          const anchor = cx > 0.3 ? "start" : cx < -0.3 ? "end" : "middle";
+          out.push([d * cx, d * cy + 7 + 7 * cy, anchor]);
+        }
+      }
+      return out;
+    }
+    /** Points along every drawn shape, in the drawing's coordinates (sampled each 3 px). */
+    samples() {
+      const points = [];
+      for (const shape of this.g.querySelectorAll("line, polyline, circle, path")) {
+        if (shape.closest("defs, marker")) continue;
+        const n = shape.getTotalLength();
+        if (!(n > 0)) continue;
+        const group = shape.parentNode.transform && shape.parentNode.transform.baseVal.consolidate();
+        const [tx, ty] = group ? [group.matrix.e, group.matrix.f] : [0, 0];
+        for (let k = 0, m = Math.ceil(n / 3); k <= m; k++) {
+          const q = shape.getPointAtLength((n * k) / m);
+          points.push([q.x + tx, q.y + ty]);
+        }
+      }
+      return points;
+    }
+    /** The text's box in the drawing's coordinates (its group's offset added), 2 px larger. */
+    static box(text) {
+      const b = text.getBBox();
+      const group = text.parentNode.transform && text.parentNode.transform.baseVal.consolidate();
+      const [tx, ty] = group ? [group.matrix.e, group.matrix.f] : [0, 0];
+      return { l: b.x + tx - 2, r: b.x + b.width + tx + 2, t: b.y + ty - 2, b: b.y + b.height + ty + 2 };
+    }
+    /** Put ``text`` at the first of ``spots`` ([x, y, anchor]) where it touches no drawn shape,
+     *  no label already placed and stays inside the drawing; the first spot if none is free. */
+    settle(text, spots, points, placed) {
+      const free = (b) =>
+        b.l >= 0 && b.r <= this.W && b.t >= 0 && b.b <= this.H &&
+        !points.some(([x, y]) => x > b.l && x < b.r && y > b.t && y < b.b) &&
+        !placed.some((o) => o.l < b.r && b.l < o.r && o.t < b.b && b.t < o.b);
+      for (const [x, y, anchor] of [...spots, spots[0]]) {
+        text.setAttribute("x", x);
+        text.setAttribute("y", y);
+        text.setAttribute("text-anchor", anchor);
+        if (free(Side.box(text))) break;
+      }
+      placed.push(Side.box(text));
+    }
     draw(p, geo) {
-      const { X, Y, k } = this;
+      const { X, Y, k, W } = this;
       const P = this.parts;
       const at = (e, pt) => e.setAttribute("transform", `translate(${X(pt[0]).toFixed(1)} ${Y(pt[1]).toFixed(1)})`);
       const line = (e, a, b) => {
@@ -189,6 +231,11 @@
         e.setAttribute("y1", Y(a[1]));
         e.setAttribute("x2", X(b[0]));
         e.setAttribute("y2", Y(b[1]));
+      };
+      const text = (e, x, y, anchor) => {
+        e.setAttribute("x", x);
+        e.setAttribute("y", y);
+        e.setAttribute("text-anchor", anchor);
       };
       const poly = (e, pts) => e.setAttribute("points", pts.map((q) => `${X(q[0]).toFixed(1)},${Y(q[1]).toFixed(1)}`).join(" "));
       for (const [e, hub, r] of [[P.rear, geo.rear_hub, p.rR], [P.front, geo.front_hub, p.rF]]) {
@@ -205,32 +252,52 @@
       at(P.comB, geo.com_B);
       at(P.comH, geo.com_H);
       at(P.comT, geo.com_T);
-      // dimensions: wheelbase below the ground, trail, tilt from the vertical, height of B
-      line(P.w, [0, -0.13], [p.w, -0.13]);
-      P.wText.setAttribute("x", X(p.w / 2));
-      P.wText.setAttribute("y", Y(-0.13) + 17);
-      P.wText.textContent = `w = ${p.w.toFixed(3)} m`;
-      line(P.c, [p.w, -0.05], [p.w + p.c, -0.05]);
-      const right = 2.45 * k - 4; // the right edge of the drawing
-      const cx = X(Math.max(p.w, p.w + p.c)) + 6;
-      P.cText.setAttribute("x", cx + 125 > right ? right : cx);
-      P.cText.setAttribute("text-anchor", cx + 125 > right ? "end" : "start");
-      P.cText.setAttribute("y", Y(-0.05) + 16);
-      P.cText.textContent = `c = ${p.c.toFixed(3)} m`;
+      // the trail: on its own row just below the ground, between the front contact and the steer
+      // axis's ground point, with end ticks; its label beside it, on the side with room
+      const contact = [p.w, 0];
       const ground = geo.axis_ground;
-      line(P.vertical, ground, [ground[0], ground[1] + 0.62]);
+      const yc = -0.07;
+      line(P.c, [contact[0], yc], [ground[0], yc]);
+      line(P.cEnds[0], [contact[0], 0], [contact[0], yc - 0.03]);
+      line(P.cEnds[1], [ground[0], 0], [ground[0], yc - 0.03]);
+      P.cText.textContent = `c = ${p.c.toFixed(3)} m`;
+      // the wheelbase: the lowest row, its label under the arrow
+      const yw = -0.2;
+      line(P.w, [0, yw], [p.w, yw]);
+      text(P.wText, X(p.w / 2), Y(yw) + 24, "middle");
+      P.wText.textContent = `w = ${p.w.toFixed(3)} m`;
+      // the tilt: the vertical through the axis's ground point up to above the front wheel, the
+      // arc from it to the axis, and the label at the vertical's top, on its right
+      const top = Math.max(2 * p.rF, geo.front_hub[1] + p.rF) + 0.1;
+      line(P.vertical, ground, [ground[0], top]);
       const R = 0.45;
       const end = [ground[0] - R * Math.sin(p.lam), R * Math.cos(p.lam)];
       P.arc.setAttribute("d", `M ${X(ground[0])} ${Y(R)} A ${R * k} ${R * k} 0 0 0 ${X(end[0])} ${Y(end[1])}`);
-      const lx = X(ground[0]) + 8;
-      P.lamText.setAttribute("x", lx + 105 > right ? right : lx);
-      P.lamText.setAttribute("y", Y(0.62) + (lx + 105 > right ? -8 : 4));
-      P.lamText.setAttribute("text-anchor", lx + 105 > right ? "end" : "start");
       P.lamText.textContent = `λ = ${((p.lam * 180) / Math.PI).toFixed(1)}°`;
+      // the height of B: dotted down to the ground, the label above B
       line(P.height, [geo.com_B[0], 0], geo.com_B);
-      P.heightText.setAttribute("x", X(geo.com_B[0]) + 6);
-      P.heightText.setAttribute("y", Y(geo.com_B[1]) - 24);
       subscripted(P.heightText, ["−z", "B", ` = ${geo.com_B[1].toFixed(3)} m`]);
+      // the labels, each where it touches nothing drawn and no other label
+      const points = this.samples();
+      const placed = [];
+      text(P.wText, X(p.w / 2), Y(yw) + 24, "middle");
+      placed.push(Side.box(P.wText));
+      const cLeft = X(Math.min(contact[0], ground[0])) - 8;
+      const cRight = X(Math.max(contact[0], ground[0])) + 8;
+      this.settle(P.cText, [[cRight, Y(yc) + 9, "start"], [cLeft, Y(yc) + 9, "end"]], points, placed);
+      const vx = X(ground[0]);
+      const vy = Y(top);
+      this.settle(P.lamText, [[vx + 8, vy + 6, "start"], [vx - 8, vy + 6, "end"], [vx, vy - 8, "middle"], [vx + 8, vy - 8, "start"], [vx - 8, vy - 8, "end"]], points, placed);
+      for (const g of [P.comB, P.comT, P.comH]) {
+        const { e: gx, f: gy } = g.transform.baseVal.consolidate().matrix;
+        this.settle(g.label, Side.spots(g.r), points.filter(([x, y]) => Math.hypot(x - gx, y - gy) > g.r + 0.5), placed);
+      }
+      const bx = X(geo.com_B[0]);
+      const by = Y(geo.com_B[1]);
+      const heights = [];
+      for (const dy of [-26, -44, -62, -90, -120]) heights.push([bx, by + dy, "middle"], [bx + 10, by + dy, "start"], [bx - 10, by + dy, "end"]);
+      heights.push([8, 24, "start"], [8, 48, "start"]); // the drawing's top left corner, above the rear wheel
+      this.settle(P.heightText, heights, points, placed);
       this.desc.textContent =
         `Wheelbase ${p.w.toFixed(3)} m, trail ${p.c.toFixed(3)} m, steer axis tilted ` +
         `${((p.lam * 180) / Math.PI).toFixed(1)} degrees from the vertical, rear frame centre of mass ` +
@@ -241,6 +308,10 @@
   function setup(root) {
     const lib = window.bikelib;
     const C = lib.constants;
+    const CONTROLS = controlsOf(C);
+    const [vFirst, vLast, vCount] = C.speeds;
+    const SPEEDS = Array.from({ length: vCount }, (_, i) => vFirst + (i * (vLast - vFirst)) / (vCount - 1));
+    const V_MAX = vLast;
     const BENCHMARK = Object.freeze({ ...C.benchmark });
     const colors = C.mode_colors;
     let p = { ...BENCHMARK };
@@ -251,6 +322,7 @@
     const shown = (root.dataset.controls || "c lam").split(/\s+/);
     root.textContent = "";
     root.classList.add("bx-ready");
+    if (compact) root.classList.add("bx-compact");
 
     const controls = el("div", { class: "bx-controls", role: "group", "aria-label": "Parameters of the bicycle" }, root);
     const inputs = {};
@@ -270,18 +342,20 @@
       el("button", { type: "button", class: "bx-preset", "data-mass": mass, text: `mB = ${mass} kg`, title: `the benchmark with mB = ${mass} kg (the thesis prints ${lo.toFixed(2)} to ${hi.toFixed(2)} m/s)` }, buttons),
     );
 
-    const result = el("p", { class: "bx-result", id: "bx-result", "aria-live": "polite" }, root);
-    const error = el("p", { class: "bx-error", id: "bx-error", role: "alert", hidden: "" }, root);
-    const figures = el("div", { class: "bx-figures" }, root);
+    // what the sliders change, together: on a phone it stays on screen above the sliders
+    const view = el("div", { class: "bx-view" }, root);
+    const result = el("p", { class: "bx-result", id: "bx-result", "aria-live": "polite" }, view);
+    const error = el("p", { class: "bx-error", id: "bx-error", role: "alert", hidden: "" }, view);
+    const figures = el("div", { class: "bx-figures" }, view);
     const styles = {
       weave0: { color: colors.weave, dash: "" },
       weave1: { color: colors.weave, dash: "" },
       capsize: { color: colors.capsize, dash: "7 4" },
       caster: { color: colors.caster, dash: "8 3 2 3" },
     };
-    const re = new Plot(figures, "bx-real", "Real parts of the eigenvalues against speed", "Re(s) [1/s]", RE_RANGE, styles);
-    const im = compact ? null : new Plot(figures, "bx-imag", "Imaginary parts of the eigenvalues against speed", "Im(s) [1/s]", IM_RANGE, styles);
-    const legend = el("p", { class: "bx-legend" }, root);
+    const re = new Plot(figures, "bx-real", "Real parts of the eigenvalues against speed", "Re(s) [1/s]", RE_RANGE, styles, V_MAX);
+    const legend = el("p", { class: "bx-legend" }, view);
+    const im = compact ? null : new Plot(root, "bx-imag", "Imaginary parts of the eigenvalues against speed", "Im(s) [rad/s]", IM_RANGE, styles, V_MAX);
     for (const [name, style, text] of [
       ["weave", styles.weave0, "weave"],
       ["capsize", styles.capsize, "capsize"],
@@ -350,7 +424,7 @@
       result.dataset.vWeave = stable ? stable[0] : "";
       result.dataset.vCapsize = stable ? stable[1] : "";
       const band = stable ? `; shaded: self-stable from ${fmt(stable[0], 2)} to ${fmt(stable[1], 2)} m/s` : "; never self-stable";
-      const w5 = modes.weave[100][0];
+      const w5 = modes.weave[Math.round((5 - vFirst) / ((vLast - vFirst) / (vCount - 1)))][0];
       re.desc.textContent = `Real parts of the weave (red, solid), capsize (blue, dashed) and caster (green, dash-dot) eigenvalues from 0 to 10 m/s${band}. At 5 m/s the weave's real part is ${w5[0].toFixed(3)} 1/s.`;
       if (im) im.desc.textContent = `Imaginary parts: the weave's frequency (red); capsize and caster are real${band}. At 5 m/s the weave's frequency is ${Math.abs(w5[1]).toFixed(3)} rad/s.`;
       side.draw(p, geo);

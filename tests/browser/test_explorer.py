@@ -450,7 +450,7 @@ def test_the_compact_explorer_of_the_balance_chapter(site_url, browser_context):
     """Why a bicycle balances: trail, tilt and the spin switch only, and the same numbers."""
     page = browser_context.new_page()
     try:
-        page.goto(site_url + "notebooks/why_it_balances.html", wait_until="load")
+        page.goto(site_url + "notebooks/09_why_it_balances.html", wait_until="load")
         page.wait_for_function("window.bikelib && document.querySelector('#bx-result')?.textContent")
         sliders = page.eval_on_selector_all("input[type=range]", "els => els.map(e => e.dataset.key)")
         assert sliders == ["c", "lam"]
@@ -464,3 +464,112 @@ def test_the_compact_explorer_of_the_balance_chapter(site_url, browser_context):
         assert expected_sentence(bikelib.benchmark().replace(c=0.0)) in state(page)["result"]
     finally:
         page.close()
+
+
+#: What the drawing's labels must keep clear of: every drawn part but the texts themselves.
+COLLISIONS = """() => {
+  const svg = document.querySelector('#bx-bicycle');
+  const labels = [...svg.querySelectorAll('.bx-label-text')].filter((t) => t.textContent.trim());
+  const boxes = labels.map((t) => { const r = t.getBoundingClientRect();
+    return {name: t.dataset.label, l: r.left + 1, r: r.right - 1, t: r.top + 1, b: r.bottom - 1}; });
+  const frame = svg.getBoundingClientRect();
+  const problems = [];
+  for (const b of boxes) {
+    if (b.l < frame.left - 1 || b.r > frame.right + 1 || b.t < frame.top - 1 || b.b > frame.bottom + 1)
+      problems.push(`${b.name} leaves the drawing`);
+  }
+  boxes.forEach((a, i) => boxes.slice(i + 1).forEach((b) => {
+    if (a.l < b.r && b.l < a.r && a.t < b.b && b.t < a.b) problems.push(`${a.name} on ${b.name}`);
+  }));
+  for (const shape of svg.querySelectorAll('line, polyline, circle, path:not(marker path)')) {
+    if (shape.closest('marker, defs')) continue;
+    const m = shape.getScreenCTM();
+    const n = shape.getTotalLength();
+    if (!m || !(n > 0)) continue;
+    const kind = shape.getAttribute('class') || shape.tagName;
+    for (let k = 0; k <= 240; k++) {
+      const q = shape.getPointAtLength((n * k) / 240).matrixTransform(m);
+      for (const b of boxes)
+        if (q.x > b.l && q.x < b.r && q.y > b.t && q.y < b.b) problems.push(`${b.name} on ${kind}`);
+    }
+  }
+  return [...new Set(problems)];
+}"""
+
+
+def control_extremes() -> list[tuple[str, float]]:
+    """Each slider of the library's table at the two ends of its range."""
+    from bikelib.explorer import CONTROLS
+
+    return [(c.key, x) for c in CONTROLS for x in (c.minimum, c.maximum)]
+
+
+@pytest.mark.parametrize(("key", "value"), [("benchmark", None), *control_extremes()])
+def test_the_drawing_s_labels_collide_with_nothing(page, key, value):
+    """At the benchmark and at both ends of every slider: no label on another or on a line."""
+    reset(page)
+    if value is not None:
+        page.fill(f"#bx-{key}-number", repr(value))
+    problems = page.evaluate(COLLISIONS)
+    assert not problems, f"{key} = {value}: {problems}"
+
+
+def test_the_detector_of_collisions_sees_a_planted_one(page):
+    """Positive control: a label moved onto the front wheel is found."""
+    reset(page)
+    page.evaluate(
+        """() => { const t = document.querySelector('#bx-bicycle [data-label="w"]');
+                   const hub = document.querySelectorAll('#bx-bicycle .bx-wheel')[1];
+                   t.setAttribute('x', hub.getAttribute('cx'));
+                   t.setAttribute('y', String(Number(hub.getAttribute('cy')) - Number(hub.getAttribute('r')))); }"""
+    )
+    problems = page.evaluate(COLLISIONS)
+    reset(page)
+    assert any(p.startswith("w on") for p in problems), problems
+
+
+def test_the_plots_label_the_units_of_the_chapter_figures(page):
+    labels = page.eval_on_selector_all(".bx-plot .bx-label", "els => els.map((e) => e.textContent)")
+    assert "Re(s) [1/s]" in labels and "Im(s) [rad/s]" in labels, labels
+
+
+def test_the_explorer_works_on_a_phone(page):
+    """390 x 844: the real parts stay on screen while the sliders scroll under them, every control
+    is at least 44 px high, and nothing covers the sliders."""
+    page.set_viewport_size({"width": 390, "height": 844})
+    try:
+        page.evaluate("() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)))")
+        page.wait_for_timeout(500)
+        m = page.evaluate(
+            """async () => {
+              const root = document.querySelector('[data-bikelib-explorer]');
+              const seen = [];
+              root.scrollIntoView({block: 'start'});
+              for (const row of [...root.querySelectorAll('.bx-row')].filter((r) => r.querySelector('input[type=range]'))) {
+                // scroll the row to just below what stays on screen (the sticky view)
+                const view = root.querySelector('.bx-view').getBoundingClientRect();
+                window.scrollBy(0, row.getBoundingClientRect().top - Math.max(view.bottom, 0) - 8);
+                await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+                const plot = root.querySelector('#bx-real').getBoundingClientRect();
+                const slider = row.querySelector('input[type=range]').getBoundingClientRect();
+                const label = row.querySelector('label').getBoundingClientRect();
+                const onTop = document.elementFromPoint(label.left + 5, label.top + label.height / 2);
+                seen.push({key: row.querySelector('input').dataset.key,
+                           plotTop: plot.top, plotBottom: plot.bottom, sliderTop: slider.top,
+                           sliderBottom: slider.bottom, covered: !(onTop && row.contains(onTop))});
+              }
+              const h = (sel) => [...root.querySelectorAll(sel)].map((e) => [e.id || e.textContent, e.getBoundingClientRect().height]);
+              return {seen, viewport: innerHeight,
+                      small: [...h('input[type=range]'), ...h('input[type=number]'), ...h('button'),
+                              ...h('.bx-switch label')].filter(([, height]) => height < 44),
+                      box: root.querySelector('#bx-spin').getBoundingClientRect().height};
+            }"""
+        )
+    finally:
+        page.set_viewport_size({"width": 1280, "height": 900})
+    for s in m["seen"]:
+        assert 0 <= s["plotTop"] and s["plotBottom"] <= m["viewport"], f"the plot is off screen at {s}"
+        assert s["plotBottom"] <= s["sliderTop"] and s["sliderBottom"] <= m["viewport"], s
+        assert not s["covered"], f"something covers the label of {s['key']}"
+    assert not m["small"], f"touch targets under 44 px: {m['small']}"
+    assert m["box"] >= 24, m

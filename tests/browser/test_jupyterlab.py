@@ -15,7 +15,15 @@ assert what a reader sees:
   chapters, figures and equations are referred to in words that read in a
   notebook on its own;
 - solutions are collapsed: the dropdown that opens a solution is closed and
-  the solution's other cells are collapsed.
+  the solution's other cells are collapsed;
+- what the site hides stays hidden (:data:`DETECTORS`): no ``{eval}`` shown
+  as its source (the inline ``code`` of the rendered cell is read, not
+  stripped), no hidden check's code or output, no solution's output, and
+  every solution under its closed gate (``scripts/jupyterlab_cells.py``);
+- exercises carry the site's numbers (``Exercise 2.1``).
+
+Each detector is proved on a notebook planted with its defect
+(:func:`test_the_detectors_see_planted_defects`).
 
 A screenshot of each notebook's first screen goes to
 ``_build/screenshots/jupyterlab/``. Without Chromium the tests skip (and fail
@@ -40,7 +48,7 @@ import nbformat
 import pytest
 
 from tests.browser.conftest import CHROMIUM_FLAGS, INSTALL_CHROMIUM, ROOT, chromium_path, skip_or_fail
-from tests.conftest import toc_notebooks
+from tests.conftest import jupyterlab_cells, toc_notebooks
 
 NOTEBOOKS = [Path(n).name + ".ipynb" for n in toc_notebooks()]
 BIB_KEYS = set(re.findall(r"@\w+\{([^,\s]+),", (ROOT / "book" / "references.bib").read_text()))
@@ -70,16 +78,29 @@ INSPECT = """() => {
   return cells.map(c => {
     const md = c.classList.contains('jp-MarkdownCell');
     const rendered = c.querySelector('.jp-InputArea > .myst');
-    let text = '', unresolved = [];
+    let text = '', prose = '', codes = [], unresolved = [];
     if (md && rendered) {
       unresolved = [...rendered.querySelectorAll('.text-yellow-600')].map(e => e.innerText.trim());
       const copy = rendered.cloneNode(true);
-      copy.querySelectorAll('code, pre, mjx-container, .MathJax, math').forEach(e => e.remove());
+      copy.querySelectorAll('pre, mjx-container, .MathJax, math').forEach(e => e.remove());
       text = copy.innerText;
+      // inline code, kept apart: an {eval} whose value never came shows as its source in <code>
+      codes = [...copy.querySelectorAll('code')].map(e => e.textContent);
+      copy.querySelectorAll('code').forEach(e => e.remove());
+      prose = copy.innerText;
     }
     return {
       markdown: md,
       text,
+      prose,
+      codes,
+      // a cell under a collapsed heading (a solution's gate) is not on the page at all
+      visible: c.offsetHeight > 0,
+      // what a reader sees of the cell's input and outputs (a collapsed part is a placeholder)
+      inputShown: c.offsetHeight > 0 && !c.querySelector('.jp-InputPlaceholder')
+        && [...c.querySelectorAll('.jp-InputArea')].some(e => e.offsetHeight > 0),
+      outputsShown: [...c.querySelectorAll('.jp-OutputArea-output')]
+        .filter(o => o.offsetHeight > 0).map(o => o.innerText.slice(0, 200)),
       unresolved,
       collapsed: !!c.querySelector('.jp-InputPlaceholder'),
       openDetails: c.querySelectorAll('details[open]').length,
@@ -116,10 +137,17 @@ def _free_port() -> int:
 
 
 @pytest.fixture(scope="module")
-def lab_url(tmp_path_factory):
-    """A JupyterLab server on localhost serving a copy of notebooks/."""
+def lab_dir(tmp_path_factory) -> Path:
+    """The server's folder: ``notebooks/`` holds a copy of the book's notebooks."""
     work = tmp_path_factory.mktemp("lab")
     shutil.copytree(ROOT / "notebooks", work / "notebooks")
+    return work
+
+
+@pytest.fixture(scope="module")
+def lab_url(lab_dir):
+    """A JupyterLab server on localhost serving the copy of notebooks/."""
+    work = lab_dir
     settings = work / "settings"
     for name, value in LAB_SETTINGS.items():
         path = settings / name
@@ -199,8 +227,9 @@ def run_all_cells(page) -> None:
     time.sleep(1)
 
 
-def run_all(browser, url: str, name: str, shot: Path) -> LabRun:
-    """Open ``name`` in JupyterLab, run all cells, wait, and inspect the cells."""
+def run_all(browser, url: str, name: str, shot: Path, run_cells: bool = True) -> LabRun:
+    """Open ``name`` in JupyterLab, run all cells (unless ``run_cells`` is false), wait, and
+    inspect the cells."""
     run = LabRun(name)
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     page.set_default_timeout(60_000)
@@ -218,6 +247,10 @@ def run_all(browser, url: str, name: str, shot: Path) -> LabRun:
         if page.locator(".jp-Dialog .jp-mod-accept").count():  # "Select Kernel" on a slow start
             page.click(".jp-Dialog .jp-mod-accept")
         page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
+        if not run_cells:
+            time.sleep(1.5)  # jupyterlab-myst renders the markdown
+            run.cells = page.evaluate(INSPECT)
+            return run
         run_all_cells(page)
         started = time.monotonic()
         deadline, quiet = started + RUN_TIMEOUT_S, 0
@@ -314,10 +347,12 @@ def test_markdown_shows_no_raw_myst_and_every_number(lab_runs, name):
             not cell["text"].strip()
             and src.source.strip()
             and not cell["collapsed"]
-            and "{solution-end}" not in src.source
-        ):  # the end marker renders nothing
+            and cell["visible"]  # a cell hidden under a solution's gate has no layout
+            and "{solution-end}" not in src.source  # the end marker renders nothing
+            and not src.source.startswith("---")  # nor the front matter that numbers the chapter
+        ):
             problems.append(f"cell {i}: rendered empty")
-        raw = RAW_MYST.search(cell["text"])
+        raw = RAW_MYST.search(cell["prose"])
         if raw:
             problems.append(f"cell {i}: raw markup {raw.group(0)!r}")
         if re.search(r"\b\w*Error\b", cell["text"]) and "Error" not in src.source:
@@ -352,3 +387,150 @@ def test_solutions_are_collapsed(lab_runs, name):
         if ends:
             inside = False
     assert not problems, f"{name}:\n" + "\n".join(problems)
+
+
+#: The expression of an ``{eval}`` role in a markdown source.
+EVAL = re.compile(r"\{eval\}`([^`]+)`")
+
+
+def evals_left_as_source(cells: list[dict], sources) -> list[str]:
+    """The ``{eval}`` expressions that a rendered markdown cell shows as their source.
+
+    jupyterlab-myst renders an expression whose value it does not have as
+    inline code holding the expression, so any ``code`` element whose text is
+    one of the cell's expressions is a number the reader does not see.
+    """
+    left = []
+    for i, (cell, src) in enumerate(zip(cells, sources)):
+        if src.cell_type != "markdown" or not cell["markdown"]:
+            continue
+        expressions = set(EVAL.findall(src.source))
+        left += [f"cell {i}: {code!r}" for code in cell["codes"] if code.strip() in expressions]
+    return left
+
+
+def is_hidden_check(src) -> bool:
+    """A code cell that the site removes: a check the reader does not see. (A markdown cell
+    tagged ``remove-cell`` is written for JupyterLab alone, to be read there.)"""
+    return src.cell_type == "code" and "remove-cell" in src.metadata.get("tags", [])
+
+
+def shown_hidden_parts(cells: list[dict], sources) -> list[str]:
+    """Hidden check cells whose code or output a reader sees."""
+    shown = []
+    for i, (cell, src) in enumerate(zip(cells, sources)):
+        if not is_hidden_check(src):
+            continue
+        if cell["inputShown"]:
+            shown.append(f"cell {i}: its code is shown")
+        if cell["outputsShown"]:
+            shown.append(f"cell {i}: its output is shown: {cell['outputsShown'][0][:80]!r}")
+    return shown
+
+
+def shown_answers(cells: list[dict], sources) -> list[str]:
+    """Outputs of a solution's cells that show without a click."""
+    return [
+        f"cell {i}: {cell['outputsShown'][0][:80]!r}"
+        for i, (cell, src) in enumerate(zip(cells, sources))
+        if "solution" in src.metadata.get("tags", []) and src.cell_type == "code" and cell["outputsShown"]
+    ]
+
+
+def exercise_numbers(cells: list[dict], sources) -> list[str]:
+    """The numbers that JupyterLab gives the notebook's exercises, in order ("2.1", ...)."""
+    numbers = []
+    for cell, src in zip(cells, sources):
+        if src.cell_type == "markdown" and re.search(r"^(:{3,}|`{3,})\{exercise\}", src.source, re.M):
+            found = re.search(r"Exercise\s+(\d+(?:\.\d+)*)", cell["text"])
+            numbers.append(found[1] if found else "no number")
+    return numbers
+
+
+def expected_exercise_numbers(name: str) -> list[str]:
+    """The site's numbers of the exercises of ``name``: chapter, then order in the chapter."""
+    chapter = jupyterlab_cells().chapter_numbers(ROOT).get(f"notebooks/{Path(name).stem}")
+    count = sum(
+        bool(re.search(r"^(:{3,}|`{3,})\{exercise\}", c.source, re.M))
+        for c in _source(name)
+        if c.cell_type == "markdown"
+    )
+    return [f"{chapter}.{k}" for k in range(1, count + 1)]
+
+
+def open_gates(cells: list[dict], sources) -> list[str]:
+    """Solutions whose gate is open: a cell between a gate's two headings that is on the page."""
+    lab, problems, inside = jupyterlab_cells(), [], False
+    for i, (cell, src) in enumerate(zip(cells, sources)):
+        text = src.source.strip() if src.cell_type == "markdown" else ""
+        if text == lab.GATE_OPEN:
+            inside = True
+            if not cell["visible"]:
+                problems.append(f"cell {i}: the gate's heading is not shown")
+        elif text == lab.GATE_CLOSE:
+            inside = False
+        elif inside and cell["visible"]:
+            problems.append(f"cell {i}: a solution's cell shows without a click")
+    return problems
+
+
+#: What a student must not see after Run All, each found by one detector (and each detector
+#: proved on a planted defect below).
+DETECTORS = {
+    "{eval} expressions shown as their source": evals_left_as_source,
+    "hidden checks shown": shown_hidden_parts,
+    "solution outputs shown without a click": shown_answers,
+    "solutions outside a closed gate": open_gates,
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("what", DETECTORS)
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_a_student_sees_what_the_site_shows(lab_runs, name, what):
+    found = DETECTORS[what](lab_runs[name].cells, _source(name))
+    assert not found, f"{name}: {what}:\n" + "\n".join(found)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_exercises_are_numbered_as_on_the_site(lab_runs, name):
+    assert exercise_numbers(lab_runs[name].cells, _source(name)) == expected_exercise_numbers(name)
+
+
+PLANTED = "planted_defects.ipynb"
+
+
+def planted_notebook() -> nbformat.NotebookNode:
+    """A notebook with one of each defect that the tests above look for, as a student would see
+    it on opening (not run): an {eval} shown as its source, a hidden check's code, a solution's
+    output without a gate, and an exercise without the chapter's numbering."""
+    from nbformat.v4 import new_code_cell, new_markdown_cell, new_output
+
+    return nbformat.v4.new_notebook(
+        cells=[
+            new_markdown_cell('# Planted\n\nThe answer is {eval}`f"{x + 1:.2f}"` m/s.'),
+            new_code_cell("x = 41", metadata={"tags": ["remove-cell"]}),
+            new_markdown_cell("```{exercise}\n:label: ex-planted\n\nFind x.\n```"),
+            new_code_cell(
+                "print(x + 1)",
+                metadata={"tags": ["solution"], "jupyter": {"source_hidden": True}},
+                outputs=[new_output("stream", name="stdout", text="42\n")],
+                execution_count=1,
+            ),
+        ]
+    )
+
+
+@pytest.mark.slow
+def test_the_detectors_see_planted_defects(lab_browser, lab_url, lab_dir):
+    """Positive control: each detector fails on a notebook that has its defect."""
+    nb = planted_notebook()
+    nbformat.write(nb, lab_dir / "notebooks" / PLANTED)
+    shots = ROOT / "_build" / "screenshots" / "jupyterlab"
+    shots.mkdir(parents=True, exist_ok=True)
+    cells = run_all(lab_browser, lab_url, PLANTED, shots / "planted.png", run_cells=False).cells
+    assert evals_left_as_source(cells, nb.cells) == ["cell 0: 'f\"{x + 1:.2f}\"'"]
+    assert shown_hidden_parts(cells, nb.cells) == ["cell 1: its code is shown"]
+    assert shown_answers(cells, nb.cells) == ["cell 3: '42\\n'"]
+    assert exercise_numbers(cells, nb.cells) == ["1"]  # not "N.1": no numbering cell

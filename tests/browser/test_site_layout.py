@@ -54,6 +54,18 @@ MEASURE = """async () => {
       covered: !!number && hit(number.getBoundingClientRect(), clip(inner.getBoundingClientRect(), box.getBoundingClientRect())),
     };
   });
+  // a box that scrolls says so: scroll_hint.js marks it and writes a line under it (once MathJax
+  // and the page's load have settled)
+  await new Promise(r => setTimeout(r, 400));
+  for (const e of equations) {
+    const d = [...article.querySelectorAll('div.math')].find(x => (x.id || (x.textContent || '').trim().slice(0, 50)) === e.id);
+    const box = d && (d.querySelector('mjx-container') || d);
+    if (box) e.hinted = box.classList.contains('bk-scrolls') && !!d.nextElementSibling?.classList.contains('bk-scroll-hint');
+  }
+  const tables = [...article.querySelectorAll('table')].filter(t => t.scrollWidth > t.clientWidth + 1).map(t => ({
+    text: (t.textContent || '').trim().slice(0, 60),
+    hinted: t.classList.contains('bk-scrolls') && !!t.nextElementSibling?.classList.contains('bk-scroll-hint'),
+  }));
   const copy = article.cloneNode(true);
   copy.querySelectorAll('pre, code, script, style, .highlight').forEach(e => e.remove());
   const rawTables = (copy.textContent.match(/\\|\\s*:?-{3,}:?\\s*\\|[^\\n]{0,60}/g) || []);
@@ -75,7 +87,7 @@ MEASURE = """async () => {
   }
   const buttons = [...article.querySelectorAll('.animation button')].map(b => b.textContent.trim());
   const pageWidth = document.documentElement.scrollWidth;
-  return {column: article.clientWidth, equations, rawTables, clipped, figures, buttons, pageWidth,
+  return {column: article.clientWidth, equations, tables, rawTables, clipped, figures, buttons, pageWidth,
           viewport: window.innerWidth};
 }"""
 
@@ -142,6 +154,28 @@ def test_wide_equations_scroll_on_a_phone(layout):
         lambda m: [e["id"] for e in m["equations"] if e["width"] > e["room"] + 1 and not e["scrolls"]],
     )
     assert not clipped, f"equations clipped at 390 px (neither fit nor scroll): {clipped}"
+
+
+def test_what_scrolls_on_a_phone_says_so(layout):
+    """A phone shows no scroll bar until touched: a wide equation or table gets a shadow at its
+    edge and a line under it (book/_static/scroll_hint.js)."""
+    silent = _collect(
+        layout,
+        "phone",
+        lambda m: (
+            [e["id"] for e in m["equations"] if e["width"] > e["room"] + 1 and not e["hinted"]]
+            + [t["text"] for t in m["tables"] if not t["hinted"]]
+        ),
+    )
+    assert not silent, f"wide equations or tables at 390 px that do not say they scroll: {silent}"
+    assert any(
+        (e["width"] > e["room"] + 1)
+        for (name, _), m in layout.items()
+        if name == "phone"
+        for e in m["equations"]
+    ) or any(m["tables"] for (name, _), m in layout.items() if name == "phone"), (
+        "nothing scrolls: the test sees nothing"
+    )
 
 
 def test_no_table_is_left_as_pipe_text(layout):

@@ -260,7 +260,10 @@ def public_callables() -> list[str]:
 
 def test_api_page_documents_every_public_function_with_its_doctests(site):
     """book/api.md: every public function and class, each doctest shown."""
-    html = (site / "book" / "api.html").read_text(encoding="utf-8")
+    html = "\n".join(
+        p.read_text(encoding="utf-8")
+        for p in [site / "book" / "api.html", *sorted((site / "book" / "api").glob("*.html"))]
+    )
     documented = set(re.findall(r'<dt class="sig sig-object py" id="([^"]+)"', html))
     missing = [n for n in public_callables() if n not in documented]
     assert not missing, f"add these to book/api.md (automodule): {missing}"

@@ -1,4 +1,4 @@
-"""The exercises of chapters 9-13 (control, conclusions, the nonlinear appendix) and the glossary.
+"""The exercises of chapters 10-14 (control, conclusions, the nonlinear appendix) and the glossary.
 
 The answers' real values are asserted here, not in the docstrings of
 ``bikelib.exercises.control`` and ``bikelib.exercises.nonlinear``, which a
@@ -43,11 +43,11 @@ ANSWERS = {
 }
 
 CHAPTERS = {
-    "09_controllability": {"ex-pbh-example", "ex-two-torques", "ex-steer-uncontrollable", "ex-gyro-blind"},
-    "10_controllers": {"ex-lqr-scalar", "ex-place-gains", "ex-observer-error", "ex-heavy-schedule"},
-    "11_manoeuvres": {"ex-turn-radius", "ex-push-low-speed", "ex-lane-change-torque"},
-    "12_conclusions": {"ex-mass-range", "ex-heavy-steer-speed", "ex-what-next"},
-    "13_nonlinear_whipple": {"ex-nonlinear-pitch", "ex-nonlinear-symmetry", "ex-nonlinear-design"},
+    "10_controllability": {"ex-pbh-example", "ex-two-torques", "ex-steer-uncontrollable", "ex-gyro-blind"},
+    "11_controllers": {"ex-lqr-scalar", "ex-place-gains", "ex-observer-error", "ex-heavy-schedule"},
+    "12_manoeuvres": {"ex-turn-radius", "ex-push-low-speed", "ex-lane-change-torque"},
+    "13_conclusions": {"ex-mass-range", "ex-heavy-steer-speed", "ex-what-next"},
+    "14_nonlinear_whipple": {"ex-nonlinear-pitch", "ex-nonlinear-symmetry", "ex-nonlinear-design"},
 }
 
 MODULES = (ex_control, ex_nonlinear)
@@ -67,7 +67,7 @@ def test_every_answer_of_these_chapters_has_its_value_here():
 def test_answer_values(label, capsys):
     rtol = 1e-6 if label != "ex-lane-change-torque" else 1e-3  # brentq to xtol = 1e-4 s
     np.testing.assert_allclose(_REGISTRY[label].compute(), ANSWERS[label], rtol=rtol)
-    assert check(label, ANSWERS[label]) is True
+    assert check(label, ANSWERS[label]).correct is True
 
 
 # -- the values by an independent route ----------------------------------------------------
