@@ -85,12 +85,15 @@ pdf: $(STAMP) $(MATHJAX_STAMP)
 # Two processes (pytest-xdist): the JupyterLab, nbval and site tests run side by
 # side; --dist loadscope keeps each module (and each notebook's cells) on one.
 JOBS ?= 2
+# One BLAS thread per test process: on two cores, OpenBLAS's threads fight pytest-xdist's
+# processes (one control.lqr loop took 6.8 s with them, 0.25 s without).
+ONE_THREAD := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 test: lint $(MATHJAX_STAMP)
-	$(BIN)/python -m pytest -rs -n $(JOBS) --dist loadscope
+	$(ONE_THREAD) $(BIN)/python -m pytest -rs -n $(JOBS) --dist loadscope
 
 # The everyday loop: no notebook is executed, no book is built, no browser.
 check: lint
-	$(BIN)/python -m pytest -q -m "not slow" bikelib scripts tests \
+	$(ONE_THREAD) $(BIN)/python -m pytest -q -m "not slow" bikelib scripts tests \
 	  --ignore=tests/browser --ignore=tests/test_student_edition.py
 
 lint: $(STAMP)

@@ -8,6 +8,9 @@ that breaks the layering, or a module missing from the table, fails.
 
 import ast
 import re
+import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -98,3 +101,19 @@ def test_the_import_walk_sees_relative_and_lazy_imports():
     assert imported_modules("stable_speeds") == {"model", "parameters", "validation"}
     assert "plotting" in imported_modules("javascript")  # imported inside a function
     assert {"model", "stable_speeds", "modes"} <= imported_modules("exercises")  # from .. in the subpackage
+
+
+def test_lint_ignores_the_copies_that_ordinary_work_leaves(tmp_path):
+    """``pip wheel .`` leaves build/lib/bikelib/model.py, whose per-file ignore is written for
+    bikelib/model.py only: ruff must skip build/, dist/ and virtual environments (make check)."""
+    shutil.copy(ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
+    for copy in ("build/lib/bikelib", "dist/x", ".venv-extra/lib"):
+        (tmp_path / copy).mkdir(parents=True)
+        shutil.copy(ROOT / "bikelib" / "model.py", tmp_path / copy / "model.py")
+    ruff = [sys.executable, "-m", "ruff", "check", "--no-cache"]
+    clean = subprocess.run([*ruff, "."], cwd=tmp_path, capture_output=True, text=True)
+    assert clean.returncode == 0, clean.stdout + clean.stderr
+    # positive control: the same copy outside those folders is linted, and fails
+    shutil.copy(ROOT / "bikelib" / "model.py", tmp_path / "model.py")
+    planted = subprocess.run([*ruff, "."], cwd=tmp_path, capture_output=True, text=True)
+    assert planted.returncode != 0 and "F841" in planted.stdout, planted.stdout
