@@ -18,7 +18,7 @@ import nbformat
 import pytest
 import yaml
 
-from tests.conftest import ROOT, exercise_labels, student_edition, toc_notebooks
+from tests.conftest import ROOT, exercise_labels, jupyterlab_cells, student_edition, toc_notebooks
 
 FIXTURE = ROOT / "tests" / "fixtures" / "student_book"
 se = student_edition()
@@ -289,3 +289,21 @@ def test_book_files_leave_out_tools_and_hidden_caches(tmp_path):
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_text("x")
     assert se.book_files(tmp_path) == [Path("_toc.yml"), Path("notebooks/a.ipynb")]
+
+
+def test_the_student_notebooks_keep_the_numbering_and_lose_the_gates_with_the_solutions():
+    """In the student edition a chapter keeps JupyterLab's numbering cell and its collapsed checks;
+    each solution's gate goes with the solution (its headings would announce nothing)."""
+    lab = jupyterlab_cells()
+    nb = nbformat.read(ROOT / "notebooks" / "02_linear_model.ipynb", as_version=4)
+    stripped, _ = se.strip_notebook(nb)
+    sources = [c.source.strip() for c in stripped.cells]
+    assert lab.GATE_OPEN in [c.source.strip() for c in nb.cells]
+    assert lab.GATE_OPEN not in sources and lab.GATE_CLOSE not in sources
+    assert stripped.cells[0].id == lab.NUMBERING_ID
+    hidden = [
+        c for c in stripped.cells if "remove-cell" in c.metadata.get("tags", []) and c.cell_type == "code"
+    ]
+    assert hidden and all(
+        c.metadata["jupyter"] == {"source_hidden": True, "outputs_hidden": True} for c in hidden
+    )

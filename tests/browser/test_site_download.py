@@ -18,7 +18,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from tests.conftest import clean_environment, run_command, toc_notebooks
+from tests.conftest import ROOT, clean_environment, jupyterlab_cells, run_command, toc_notebooks
 
 ZIP_NAME = "bicycle-book-notebooks.zip"
 NOTEBOOK = "notebooks/02_linear_model.ipynb"  # quick, and with a figure
@@ -43,9 +43,14 @@ def test_the_download_holds_every_notebook_the_wheel_and_pinned_requirements(dow
     requirements = (download / "requirements.txt").read_text().splitlines()
     assert requirements[-1] == f"./{wheels[0].name}"
     assert all("==" in line for line in requirements[:-1]) and len(requirements) >= 9
+    lab = jupyterlab_cells()
+    chapters = lab.chapter_numbers(ROOT)
     for notebook in download.rglob("*.ipynb"):  # as committed: no outputs
-        cells = nbformat.read(notebook, as_version=4).cells
-        assert not [c for c in cells if c.get("outputs")], notebook
+        nb = nbformat.read(notebook, as_version=4)
+        assert not [c for c in nb.cells if c.get("outputs")], notebook
+        # what JupyterLab reads to hide solutions and number exercises as the site does
+        chapter = chapters.get(f"notebooks/{notebook.stem}")
+        assert lab.with_jupyterlab_cells(nb, chapter) == nb, f"{notebook.name} lacks its JupyterLab cells"
 
 
 @pytest.mark.slow
