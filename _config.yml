@@ -60,6 +60,9 @@ sphinx:
     # book/_ext/site_download.py: the notebooks, bikelib's wheel and the pinned
     # requirements as one zip on the site (bicycle-book-notebooks.zip)
     site_download: book/_ext
+    # book/_ext/pdf_edition.py: the PDF numbers exercises as the site does, and its references
+    # to the API (summaries only on paper) read as code
+    pdf_edition: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
@@ -125,6 +128,9 @@ sphinx:
       preamble: "\\newcommand{\\R}{\\mathbb{R}}"
     # the index through makeindex (in TeX's binaries), not xindy (one more package)
     latex_use_xindy: false
+    # no Python module index in the PDF: its API pages hold each module's summary only (the
+    # reference is the site's), so the index would point at entries that are not there
+    latex_domain_indices: false
     # Jupyter Book's LaTeX class loads bbm, which Debian ships only in the 500 MB
     # texlive-fonts-extra: book/_latex/bbm.sty stands in for it
     latex_additional_files: [book/_latex/bbm.sty]

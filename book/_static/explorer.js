@@ -207,19 +207,25 @@
       const [tx, ty] = group ? [group.matrix.e, group.matrix.f] : [0, 0];
       return { l: b.x + tx - 2, r: b.x + b.width + tx + 2, t: b.y + ty - 2, b: b.y + b.height + ty + 2 };
     }
-    /** Put ``text`` at the first of ``spots`` ([x, y, anchor]) where it touches no drawn shape,
-     *  no label already placed and stays inside the drawing; the first spot if none is free. */
+    /** Put ``text`` at the first of ``spots`` ([x, y, anchor]) where it touches no drawn shape and
+     *  no label already placed, inside the drawing; if none is free, where it touches least. */
     settle(text, spots, points, placed) {
-      const free = (b) =>
-        b.l >= 0 && b.r <= this.W && b.t >= 0 && b.b <= this.H &&
-        !points.some(([x, y]) => x > b.l && x < b.r && y > b.t && y < b.b) &&
-        !placed.some((o) => o.l < b.r && b.l < o.r && o.t < b.b && b.t < o.b);
-      for (const [x, y, anchor] of [...spots, spots[0]]) {
+      const cost = (b) =>
+        (b.l < 0 || b.r > this.W || b.t < 0 || b.b > this.H ? 1000 : 0) +
+        points.filter(([x, y]) => x > b.l && x < b.r && y > b.t && y < b.b).length +
+        100 * placed.filter((o) => o.l < b.r && b.l < o.r && o.t < b.b && b.t < o.b).length;
+      let best = null;
+      for (const [x, y, anchor] of spots) {
         text.setAttribute("x", x);
         text.setAttribute("y", y);
         text.setAttribute("text-anchor", anchor);
-        if (free(Side.box(text))) break;
+        const c = cost(Side.box(text));
+        if (best === null || c < best.c) best = { c, x, y, anchor };
+        if (c === 0) break;
       }
+      text.setAttribute("x", best.x);
+      text.setAttribute("y", best.y);
+      text.setAttribute("text-anchor", best.anchor);
       placed.push(Side.box(text));
     }
     draw(p, geo) {
@@ -287,10 +293,12 @@
       this.settle(P.cText, [[cRight, Y(yc) + 9, "start"], [cLeft, Y(yc) + 9, "end"]], points, placed);
       const vx = X(ground[0]);
       const vy = Y(top);
-      this.settle(P.lamText, [[vx + 8, vy + 6, "start"], [vx - 8, vy + 6, "end"], [vx, vy - 8, "middle"], [vx + 8, vy - 8, "start"], [vx - 8, vy - 8, "end"]], points, placed);
+      const tilts = [];
+      for (const dy of [6, -8, -30, -52]) tilts.push([vx + 8, vy + dy, "start"], [vx - 8, vy + dy, "end"], [vx, vy + dy - 8, "middle"]);
+      tilts.push([this.W - 4, 24, "end"]); // the drawing's top right corner
+      this.settle(P.lamText, tilts, points, placed);
       for (const g of [P.comB, P.comT, P.comH]) {
-        const { e: gx, f: gy } = g.transform.baseVal.consolidate().matrix;
-        this.settle(g.label, Side.spots(g.r), points.filter(([x, y]) => Math.hypot(x - gx, y - gy) > g.r + 0.5), placed);
+        this.settle(g.label, Side.spots(g.r), points, placed);
       }
       const bx = X(geo.com_B[0]);
       const by = Y(geo.com_B[1]);

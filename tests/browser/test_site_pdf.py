@@ -17,7 +17,7 @@ import nbformat
 import pytest
 
 from tests.browser.conftest import ROOT, skip_or_fail
-from tests.conftest import toc_notebooks
+from tests.conftest import jupyterlab_cells, toc_notebooks
 
 LATEX = ROOT / "_build" / "latex"
 
@@ -111,3 +111,38 @@ def test_equations_are_numbered_and_the_bibliography_is_there(pdf_text):
 
 def test_the_site_links_the_pdf(site: Path):
     assert 'href="../book.pdf"' in (site / "book" / "intro.html").read_text(encoding="utf-8")
+
+
+def site_exercise_numbers(site: Path) -> list[str]:
+    """The numbers of the site's exercises, chapter by chapter in the order of ``_toc.yml``."""
+    numbers = []
+    for name in toc_notebooks():
+        html = (site / f"{name}.html").read_text(encoding="utf-8")
+        numbers += re.findall(r'<span class="caption-number">Exercise (\d+(?:\.\d+)*) </span>', html)
+    return numbers
+
+
+def test_exercises_are_numbered_alike_on_the_site_and_in_the_pdf(site, pdf_text):
+    """One numbering: chapter, then order in the chapter, on the site, in the PDF (and in
+    JupyterLab, tests/browser/test_jupyterlab.py)."""
+    chapters = jupyterlab_cells().chapter_numbers(ROOT)
+    expected = []
+    for name in toc_notebooks():
+        cells = nbformat.read(ROOT / f"{name}.ipynb", as_version=4).cells
+        count = sum(
+            bool(re.search(r"^(:{3,}|`{3,})\{exercise\}", c.source, re.M))
+            for c in cells
+            if c.cell_type == "markdown"
+        )
+        expected += [f"{chapters.get(name)}.{k}" for k in range(1, count + 1)]
+    assert site_exercise_numbers(site) == expected
+    # in the PDF (whose words pypdf reads without the spaces between them): each number, first
+    # met in the book's order, and no number by section ("Exercise 2.3.1")
+    text = _squash(" ".join(pdf_text))
+    first = [text.find(f"Exercise{number}") for number in expected]
+    missing = [n for n, at in zip(expected, first) if at < 0]
+    assert not missing, f"exercises not numbered as on the site in the PDF: {missing}"
+    assert first == sorted(first)
+    # the LaTeX source keeps the spaces: every exercise's title there, in order
+    tex = (LATEX / "book.tex").read_text(encoding="utf-8")
+    assert list(dict.fromkeys(re.findall(r"Exercise (\d+(?:\.\d+)*)", tex))) == expected
