@@ -16,7 +16,9 @@ nothing else:
 
 Code cells that JupyterLab should keep collapsed get the metadata for it:
 hidden checks (``remove-cell``) and a solution's code keep their source and
-outputs hidden when the notebook opens.
+outputs hidden when the notebook opens. JupyterLab shows a collapsed cell as
+its first line, so a hidden check starts with a comment that says what it
+is (:data:`CHECK_HEADER`), not with an ``assert``.
 
 Usage::
 
@@ -50,6 +52,9 @@ COLLAPSED = "jp-MarkdownHeadingCollapsed"
 #: The front matter that numbers a chapter's exercises and equations in JupyterLab.
 NUMBERING = '---\nnumbering:\n  enumerator: "{chapter}.%s"\n---'
 NUMBERING_ID = "jupyterlab-numbering"
+
+#: The first line of a hidden check: JupyterLab shows a collapsed cell as its first line.
+CHECK_HEADER = "# A check of the numbers above (the site leaves this cell out)"
 
 _SOLUTION_START = re.compile(r"\{solution-start\}\s+(\S+)")
 
@@ -136,6 +141,9 @@ def with_jupyterlab_cells(nb: nbformat.NotebookNode, chapter: int | None) -> nbf
         tags = cell.metadata.get("tags", [])
         if cell.cell_type == "code" and ("remove-cell" in tags or "solution" in tags):
             cell.metadata.setdefault("jupyter", {}).update(source_hidden=True, outputs_hidden=True)
+        if cell.cell_type == "code" and "remove-cell" in tags and "solution" not in tags:
+            if not cell.source.startswith(CHECK_HEADER):
+                cell.source = f"{CHECK_HEADER}\n{cell.source}"
         start = _SOLUTION_START.search(cell.source) if cell.cell_type == "markdown" else None
         if start:
             label = start.group(1)

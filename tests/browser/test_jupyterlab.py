@@ -97,6 +97,8 @@ INSPECT = """() => {
       // a cell under a collapsed heading (a solution's gate) is not on the page at all
       visible: c.offsetHeight > 0,
       // what a reader sees of the cell's input and outputs (a collapsed part is a placeholder)
+      // a collapsed input shows its first line: only a comment may show there
+      placeholder: c.offsetHeight > 0 ? (c.querySelector('.jp-InputPlaceholder')?.innerText || '') : '',
       inputShown: c.offsetHeight > 0 && !c.querySelector('.jp-InputPlaceholder')
         && [...c.querySelectorAll('.jp-InputArea')].some(e => e.offsetHeight > 0),
       outputsShown: [...c.querySelectorAll('.jp-OutputArea-output')]
@@ -423,6 +425,10 @@ def shown_hidden_parts(cells: list[dict], sources) -> list[str]:
             continue
         if cell["inputShown"]:
             shown.append(f"cell {i}: its code is shown")
+        elif cell["placeholder"].strip() and not cell["placeholder"].strip().startswith("#"):
+            shown.append(
+                f"cell {i}: its collapsed first line shows code: {cell['placeholder'].strip()[:60]!r}"
+            )
         if cell["outputsShown"]:
             shown.append(f"cell {i}: its output is shown: {cell['outputsShown'][0][:80]!r}")
     return shown
@@ -511,6 +517,9 @@ def planted_notebook() -> nbformat.NotebookNode:
         cells=[
             new_markdown_cell('# Planted\n\nThe answer is {eval}`f"{x + 1:.2f}"` m/s.'),
             new_code_cell("x = 41", metadata={"tags": ["remove-cell"]}),
+            new_code_cell(
+                "assert x == 41", metadata={"tags": ["remove-cell"], "jupyter": {"source_hidden": True}}
+            ),
             new_markdown_cell("```{exercise}\n:label: ex-planted\n\nFind x.\n```"),
             new_code_cell(
                 "print(x + 1)",
@@ -531,6 +540,9 @@ def test_the_detectors_see_planted_defects(lab_browser, lab_url, lab_dir):
     shots.mkdir(parents=True, exist_ok=True)
     cells = run_all(lab_browser, lab_url, PLANTED, shots / "planted.png", run_cells=False).cells
     assert evals_left_as_source(cells, nb.cells) == ["cell 0: 'f\"{x + 1:.2f}\"'"]
-    assert shown_hidden_parts(cells, nb.cells) == ["cell 1: its code is shown"]
-    assert shown_answers(cells, nb.cells) == ["cell 3: '42\\n'"]
+    assert shown_hidden_parts(cells, nb.cells) == [
+        "cell 1: its code is shown",
+        "cell 2: its collapsed first line shows code: 'assert x == 41'",
+    ]
+    assert shown_answers(cells, nb.cells) == ["cell 4: '42\\n'"]
     assert exercise_numbers(cells, nb.cells) == ["1"]  # not "N.1": no numbering cell
