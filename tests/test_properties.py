@@ -994,14 +994,16 @@ def answers(draw):
 @given(st.one_of(answers(), st.tuples(st.one_of(st.text(max_size=12), NOT_NUMBERS), st.floats(), st.none())))
 def test_check_answers_or_refuses(case):
     label, value, right = case
-    with contextlib.redirect_stdout(io.StringIO()) as out:  # check() prints its feedback
+    with contextlib.redirect_stdout(io.StringIO()) as out:  # check() returns its feedback, prints nothing
         result = outcome("exercises.check", lambda: exercises.check(label, value), "label", "value")
+    assert out.getvalue() == ""
     if isinstance(result, Refusal):
         assert right is None
         return
-    assert isinstance(result, bool) and (right is None or result == right)
+    assert isinstance(result, exercises.Feedback) and isinstance(result.correct, bool)
+    assert right is None or result.correct == right
     if label in LABELS and right is False:  # the feedback never reveals the answer
         expected = np.asarray(exercises._REGISTRY[label].compute())
         if expected.ndim == 0 and expected != 0:
             shown = re.escape(f"{float(expected):.6g}")  # as a number of its own, not inside 8.5 or 15
-            assert not re.search(rf"(?<![\d.]){shown}(?![\d]|\.\d)", out.getvalue()), out.getvalue()
+            assert not re.search(rf"(?<![\d.]){shown}(?![\d]|\.\d)", result.message), result.message

@@ -102,7 +102,8 @@ for name in modules:
 from bikelib import benchmark, canonical_matrices
 from bikelib.exercises import check
 right = check("ex-mass-entry-by-hand", float(canonical_matrices(benchmark())[0][0, 0]))
-print(json.dumps({"file": bikelib.__file__, "modules": ["bikelib", *modules], "right": right,
+print(right)
+print(json.dumps({"file": bikelib.__file__, "modules": ["bikelib", *modules], "right": right.correct,
                   "version": importlib.metadata.version("bikelib"), "prefix": sys.prefix}))
 """
 
