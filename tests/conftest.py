@@ -75,6 +75,21 @@ def exercise_labels(text: str) -> list[str]:
     ]
 
 
+#: The expression of an ``{eval}`` role in a MyST text.
+EVAL = re.compile(r"\{eval\}`([^`]+)`")
+
+
+def expected_exercise_numbers(name: str) -> list[str]:
+    """The site's numbers of the exercises of notebook ``name`` (``notebooks/02_linear_model``):
+    its chapter's number, then the exercise's order in the chapter (``["2.1", "2.2", ...]``)."""
+    import nbformat
+
+    chapter = jupyterlab_cells().chapter_numbers(ROOT).get(name)
+    cells = nbformat.read(ROOT / f"{name}.ipynb", as_version=4).cells
+    count = sum(len(exercise_labels(c.source)) for c in cells if c.cell_type == "markdown")
+    return [f"{chapter}.{k}" for k in range(1, count + 1)]
+
+
 def answer_modules() -> list[str]:
     """The modules of ``bikelib.exercises`` that register answers, from the registry itself."""
     from bikelib import exercises

@@ -18,7 +18,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from tests.conftest import ROOT, jupyterlab_cells, toc_notebooks
+from tests.conftest import EVAL, ROOT, jupyterlab_cells, toc_notebooks
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -46,8 +46,6 @@ PLUMBING = {
     r"np\.testing\.": "checks belong in a hidden cell (tag remove-cell) or in tests/",
     r"\bperf_counter\b|\btimeit\b|\btime\.time\(|%%?time": "timings belong in `make bench`",
 }
-
-EVAL = re.compile(r"\{eval\}`([^`]+)`")
 
 
 def _cells(path):

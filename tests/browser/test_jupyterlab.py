@@ -48,7 +48,7 @@ import nbformat
 import pytest
 
 from tests.browser.conftest import CHROMIUM_FLAGS, INSTALL_CHROMIUM, ROOT, chromium_path, skip_or_fail
-from tests.conftest import jupyterlab_cells, toc_notebooks
+from tests.conftest import EVAL, exercise_labels, expected_exercise_numbers, jupyterlab_cells, toc_notebooks
 
 NOTEBOOKS = [Path(n).name + ".ipynb" for n in toc_notebooks()]
 BIB_KEYS = set(re.findall(r"@\w+\{([^,\s]+),", (ROOT / "book" / "references.bib").read_text()))
@@ -391,10 +391,6 @@ def test_solutions_are_collapsed(lab_runs, name):
     assert not problems, f"{name}:\n" + "\n".join(problems)
 
 
-#: The expression of an ``{eval}`` role in a markdown source.
-EVAL = re.compile(r"\{eval\}`([^`]+)`")
-
-
 def evals_left_as_source(cells: list[dict], sources) -> list[str]:
     """The ``{eval}`` expressions that a rendered markdown cell shows as their source.
 
@@ -447,21 +443,10 @@ def exercise_numbers(cells: list[dict], sources) -> list[str]:
     """The numbers that JupyterLab gives the notebook's exercises, in order ("2.1", ...)."""
     numbers = []
     for cell, src in zip(cells, sources):
-        if src.cell_type == "markdown" and re.search(r"^(:{3,}|`{3,})\{exercise\}", src.source, re.M):
+        if src.cell_type == "markdown" and exercise_labels(src.source):
             found = re.search(r"Exercise\s+(\d+(?:\.\d+)*)", cell["text"])
             numbers.append(found[1] if found else "no number")
     return numbers
-
-
-def expected_exercise_numbers(name: str) -> list[str]:
-    """The site's numbers of the exercises of ``name``: chapter, then order in the chapter."""
-    chapter = jupyterlab_cells().chapter_numbers(ROOT).get(f"notebooks/{Path(name).stem}")
-    count = sum(
-        bool(re.search(r"^(:{3,}|`{3,})\{exercise\}", c.source, re.M))
-        for c in _source(name)
-        if c.cell_type == "markdown"
-    )
-    return [f"{chapter}.{k}" for k in range(1, count + 1)]
 
 
 def open_gates(cells: list[dict], sources) -> list[str]:
@@ -501,7 +486,9 @@ def test_a_student_sees_what_the_site_shows(lab_runs, name, what):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_exercises_are_numbered_as_on_the_site(lab_runs, name):
-    assert exercise_numbers(lab_runs[name].cells, _source(name)) == expected_exercise_numbers(name)
+    assert exercise_numbers(lab_runs[name].cells, _source(name)) == expected_exercise_numbers(
+        f"notebooks/{Path(name).stem}"
+    )
 
 
 PLANTED = "planted_defects.ipynb"

@@ -17,7 +17,7 @@ import nbformat
 import pytest
 
 from tests.browser.conftest import ROOT, skip_or_fail
-from tests.conftest import jupyterlab_cells, toc_notebooks
+from tests.conftest import expected_exercise_numbers, toc_notebooks
 
 LATEX = ROOT / "_build" / "latex"
 
@@ -125,16 +125,7 @@ def site_exercise_numbers(site: Path) -> list[str]:
 def test_exercises_are_numbered_alike_on_the_site_and_in_the_pdf(site, pdf_text):
     """One numbering: chapter, then order in the chapter, on the site, in the PDF (and in
     JupyterLab, tests/browser/test_jupyterlab.py)."""
-    chapters = jupyterlab_cells().chapter_numbers(ROOT)
-    expected = []
-    for name in toc_notebooks():
-        cells = nbformat.read(ROOT / f"{name}.ipynb", as_version=4).cells
-        count = sum(
-            bool(re.search(r"^(:{3,}|`{3,})\{exercise\}", c.source, re.M))
-            for c in cells
-            if c.cell_type == "markdown"
-        )
-        expected += [f"{chapters.get(name)}.{k}" for k in range(1, count + 1)]
+    expected = [number for name in toc_notebooks() for number in expected_exercise_numbers(name)]
     assert site_exercise_numbers(site) == expected
     # in the PDF (whose words pypdf reads without the spaces between them): each number, first
     # met in the book's order, and no number by section ("Exercise 2.3.1")
