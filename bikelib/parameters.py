@@ -33,6 +33,7 @@ __all__ = [
     "POSITIVE_NAMES",
     "NONNEGATIVE_NAMES",
     "two_mass_skate",
+    "with_rear_load",
 ]
 
 #: Keys of BicycleParameters' benchmark sets that are not benchmark parameters:
@@ -916,6 +917,56 @@ def benchmark() -> BenchmarkParameters:
         mF=3.0,
         IFxx=0.1405,
         IFyy=0.28,
+    )
+
+
+def with_rear_load(p: BenchmarkParameters, m: float, x: float, height: float) -> BenchmarkParameters:
+    """The bicycle ``p`` with a point mass ``m`` [kg] at ``(x, height)`` [m] fixed to the rear frame.
+
+    The load joins the rear frame: its mass, centre of mass and (by the
+    parallel-axis theorem) its inertia about the new centre of mass.
+
+    Parameters
+    ----------
+    p
+        The bicycle.
+    m
+        Mass of the load [kg].
+    x
+        Position of the load forward of the rear contact point [m].
+    height
+        Height of the load above the ground [m].
+
+    Returns
+    -------
+    BenchmarkParameters
+        ``p`` with the rear frame's ``mB``, ``xB``, ``zB`` and inertia
+        replaced; the other parameters unchanged.
+
+    Examples
+    --------
+    A rack load of 20 kg, 60 cm above the rear contact point:
+
+    >>> loaded = with_rear_load(benchmark(), 20.0, 0.0, 0.6)
+    >>> loaded.mB == benchmark().mB + 20.0
+    True
+    >>> bool(loaded.zB > benchmark().zB)  # z points down: 60 cm is below the frame's 90 cm
+    True
+    """
+    check_bicycle(p)
+    z = -height  # z points down
+    mB = p.mB + m
+    xB, zB = (p.mB * p.xB + m * x) / mB, (p.mB * p.zB + m * z) / mB
+    # each part's offset from the new centre of mass
+    (dx1, dz1), (dx2, dz2) = (p.xB - xB, p.zB - zB), (x - xB, z - zB)
+    return p.replace(
+        mB=mB,
+        xB=xB,
+        zB=zB,
+        IBxx=p.IBxx + p.mB * dz1**2 + m * dz2**2,
+        IByy=p.IByy + p.mB * (dx1**2 + dz1**2) + m * (dx2**2 + dz2**2),
+        IBzz=p.IBzz + p.mB * dx1**2 + m * dx2**2,
+        IBxz=p.IBxz - p.mB * dx1 * dz1 - m * dx2 * dz2,
     )
 
 

@@ -91,10 +91,10 @@ def expected_exercise_numbers(name: str) -> list[str]:
 
 
 def answer_modules() -> list[str]:
-    """The modules of ``bikelib.exercises`` that register answers, from the registry itself."""
-    from bikelib import exercises
+    """The modules of the key (``answers/``) that register answers, from the registry itself."""
+    import answers
 
-    return sorted({exercises._REGISTRY[label].compute.__module__ for label in exercises.labels()})
+    return sorted({answers.REGISTRY[label].compute.__module__ for label in answers.labels()})
 
 
 def toc_notebooks() -> list[str]:

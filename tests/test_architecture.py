@@ -100,7 +100,7 @@ def test_no_module_imports_a_private_name_of_another():
 def test_the_import_walk_sees_relative_and_lazy_imports():
     assert imported_modules("stable_speeds") == {"model", "parameters", "validation"}
     assert "plotting" in imported_modules("javascript")  # imported inside a function
-    assert {"model", "stable_speeds", "modes"} <= imported_modules("exercises")  # from .. in the subpackage
+    assert imported_modules("exercises") == set()  # feedback from encoded answers: no model needed
 
 
 def test_lint_ignores_the_copies_that_ordinary_work_leaves(tmp_path):

@@ -18,10 +18,8 @@ Parameters or Attributes section.
 
 Not enforced: the types in the Parameters section (PR04; the types live in
 the signatures, ``autodoc_typehints: signature``), See Also (SA01), the
-extended summary (ES01) and the mood of the summary (SS05). The answers of
-the exercises (``bikelib.exercises.<part>``) are not API: one line says what
-each computes, with its unit and a doctest that gives nothing away, so they
-need no Returns or Examples section.
+extended summary (ES01) and the mood of the summary (SS05). The key of the
+exercises (``answers/``, outside the package) is not API and not checked here.
 """
 
 import dataclasses
@@ -35,10 +33,8 @@ from numpydoc.validate import validate
 from sphinx.pycode import ModuleAnalyzer
 
 import bikelib
-from tests.conftest import answer_modules
 
 ENFORCED = {"GL08", "PR01", "PR02", "PR07", "RT01", "RT03", "YD01", "EX01"}
-ANSWER_MODULES = set(answer_modules())
 
 
 def public_objects() -> list[str]:
@@ -120,7 +116,7 @@ def test_every_field_of_a_record_is_documented_once(name):
 
 @pytest.mark.parametrize("name", public_objects())
 def test_docstring_is_complete(name):
-    enforced = ENFORCED - {"RT01", "EX01"} if name.rsplit(".", 1)[0] in ANSWER_MODULES else ENFORCED
+    enforced = ENFORCED
     if _is_record(_object(name)):
         enforced = enforced - {"PR01", "PR02"}  # fields: see test_every_field_of_a_record_is_documented_once
     errors = [f"{code}: {message}" for code, message in validate(name)["errors"] if code in enforced]

@@ -1,7 +1,7 @@
 """The exercises of chapters 10-14 (control, conclusions, the nonlinear appendix) and the glossary.
 
 The answers' real values are asserted here, not in the docstrings of
-``bikelib.exercises.control`` and ``bikelib.exercises.nonlinear``, which a
+``answers.control`` and ``answers.nonlinear``, which an
 student can read: those docstrings show the kind of answer only. Each value
 is also checked against an independent route (a closed form, an invariant).
 """
@@ -16,12 +16,14 @@ import numpy as np
 import pytest
 
 import bikelib
+from answers import REGISTRY as _REGISTRY
+from answers import control as ex_control
+from answers import labels
+from answers import nonlinear as ex_nonlinear
 from bikelib import benchmark, stable_speed_range, state_matrices
 from bikelib.controllability import output_matrix
 from bikelib.design import lqe
-from bikelib.exercises import _REGISTRY, check, labels
-from bikelib.exercises import control as ex_control
-from bikelib.exercises import nonlinear as ex_nonlinear
+from bikelib.exercises import check
 from tests.conftest import ROOT
 
 #: The answers, recorded once from bikelib (regression values; each is also

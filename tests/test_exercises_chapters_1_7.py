@@ -1,7 +1,7 @@
 """The answers of the exercises of the chapters on modelling and stability, against
 published values and computations independent of the answer functions.
 
-The docstrings of ``bikelib.exercises.modelling`` and ``...stability`` do not
+The docstrings of ``answers.modelling`` and ``answers.stability`` do not
 reveal the answers; their values are asserted here instead.
 """
 
@@ -9,10 +9,13 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from answers import REGISTRY as _REGISTRY
+from answers import labels
+from answers import modelling as mo
+from answers import stability as st
 from bikelib import benchmark, canonical_matrices, characteristic_polynomial, eigenvalues, stable_speed_range
-from bikelib.exercises import _REGISTRY, check, labels
-from bikelib.exercises import modelling as mo
-from bikelib.exercises import stability as st
+from bikelib.exercises import check
+from bikelib.parameters import with_rear_load
 from bikelib.stable_speeds import hurwitz_polynomials
 from tests.reference import EIG_AT_REST_PUB, EIG_PUB, K0_PUB, K2_PUB, M_PUB, V_CAPSIZE_PUB, V_WEAVE_PUB
 
@@ -42,7 +45,7 @@ def test_rear_frame_iyy_range_is_where_the_body_can_exist():
 
 def test_cargo_load():
     m, x, h = mo.CARGO_LOAD
-    loaded = mo.with_rear_load(P, m, x, h)
+    loaded = with_rear_load(P, m, x, h)
     # the centre of mass: the mass-weighted mean of the bicycle's (0.8612 m) and the load's
     heights = {"R": P.rR, "B": -P.zB, "H": -P.zH, "F": P.rF}
     masses = {"R": P.mR, "B": P.mB, "H": P.mH, "F": P.mF}

@@ -34,6 +34,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+import answers as _key
 import bikelib
 from bikelib import controllability, design, exercises, modes, stable_speeds
 from bikelib import nonlinear as nl
@@ -972,7 +973,7 @@ LABELS = sorted(exercises.labels())
 def answers(draw):
     """``(label, value, right)``: the expected answer (right), a wrong one, or any value (right None)."""
     label = draw(st.sampled_from(LABELS))
-    expected = np.asarray(exercises._REGISTRY[label].compute())
+    expected = np.asarray(_key.compute(label))
     kind = draw(st.integers(0, 2))
     if kind == 0:
         return label, expected.tolist(), True
@@ -1003,7 +1004,7 @@ def test_check_answers_or_refuses(case):
     assert isinstance(result, exercises.Feedback) and isinstance(result.correct, bool)
     assert right is None or result.correct == right
     if label in LABELS and right is False:  # the feedback never reveals the answer
-        expected = np.asarray(exercises._REGISTRY[label].compute())
+        expected = np.asarray(_key.compute(label))
         if expected.ndim == 0 and expected != 0:
             shown = re.escape(f"{float(expected):.6g}")  # as a number of its own, not inside 8.5 or 15
             assert not re.search(rf"(?<![\d.]){shown}(?![\d]|\.\d)", result.message), result.message

@@ -122,6 +122,12 @@ def test_wheel_installs_every_module_into_a_clean_environment(tmp_path):
     assert modules == repository_modules()
     assert all(n.startswith(("bikelib/", f"bikelib-{version}.dist-info/")) for n in names), names
     assert f"bikelib-{version}.dist-info/licenses/LICENSE" in names
+    # the encoded answers, and no function that computes one: the key (answers/) stays out
+    assert "bikelib/exercises/answers.json" in names
+    assert [n for n in names if n.startswith("bikelib/exercises/")] == [
+        "bikelib/exercises/__init__.py",
+        "bikelib/exercises/answers.json",
+    ]
     for line in (
         f"Version: {version}",
         "License-Expression: BSD-3-Clause",

@@ -38,8 +38,8 @@ from sphinx.errors import ExtensionError
 
 #: The download, at the root of the HTML site.
 ZIP_NAME = "bicycle-book-notebooks.zip"
-#: What runs the notebooks besides bikelib's own dependencies.
-NOTEBOOK_TOOLS = ("jupyterlab", "jupyterlab-myst", "ipykernel", "ipywidgets")
+#: What runs the notebooks and the graded sets (otter's checks) besides bikelib's own dependencies.
+NOTEBOOK_TOOLS = ("jupyterlab", "jupyterlab-myst", "ipykernel", "ipywidgets", "otter-grader")
 #: The sources of the wheel.
 PACKAGE_SOURCES = ("bikelib", "pyproject.toml", "README.md", "LICENSE")
 
@@ -54,7 +54,8 @@ With Python 3.11 or newer, in this folder:
 (On Windows: .venv\\Scripts\\pip and .venv\\Scripts\\jupyter.) The first
 command installs the library bikelib (the wheel in this folder) and the
 versions of NumPy, SciPy, SymPy, python-control, matplotlib and JupyterLab
-that the book was built with; the second opens the notebooks in JupyterLab.
+that the book was built with, and otter-grader, which the graded problem sets
+use for their checks; the second opens the notebooks in JupyterLab.
 """
 
 
@@ -116,7 +117,8 @@ def write_download(app: Sphinx, exception: Exception | None) -> None:
     notebooks = sorted(
         Path(env.doc2path(d)) for d in env.found_docs if str(env.doc2path(d)).endswith(".ipynb")
     )
-    inputs = sorted((root / "bikelib").rglob("*.py")) + [root / n for n in PACKAGE_SOURCES[1:]]
+    package = [f for f in (root / "bikelib").rglob("*") if f.is_file() and "__pycache__" not in f.parts]
+    inputs = sorted(package) + [root / n for n in PACKAGE_SOURCES[1:]]
     inputs += [root / "requirements.txt", *notebooks]
     target, stamp = Path(app.outdir, ZIP_NAME), Path(app.outdir, ZIP_NAME + ".sha256")
     fingerprint = _fingerprint(inputs)

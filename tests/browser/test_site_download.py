@@ -43,6 +43,11 @@ def test_the_download_holds_every_notebook_the_wheel_and_pinned_requirements(dow
     requirements = (download / "requirements.txt").read_text().splitlines()
     assert requirements[-1] == f"./{wheels[0].name}"
     assert all("==" in line for line in requirements[:-1]) and len(requirements) >= 9
+    # the graded sets' notebooks start with `import otter`: students get it with the rest
+    assert any(line.startswith("otter-grader==") for line in requirements), requirements
+    with zipfile.ZipFile(wheels[0]) as wheel:  # the encoded answers, not the key that computes them
+        assert "bikelib/exercises/answers.json" in wheel.namelist()
+        assert not [n for n in wheel.namelist() if n.startswith(("answers/", "assignments/"))]
     lab = jupyterlab_cells()
     chapters = lab.chapter_numbers(ROOT)
     for notebook in download.rglob("*.ipynb"):  # as committed: no outputs

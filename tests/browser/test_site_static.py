@@ -237,16 +237,10 @@ def test_bibliography_page_lists_every_reference_and_citations_link_to_it(site):
 
 
 def public_callables() -> list[str]:
-    """``bikelib.<module>.<name>`` of every function and class in a module's ``__all__``.
-
-    The answer modules ``bikelib.exercises.<chapter>`` are left out: they hold
-    the solutions, which the API page should not print for students.
-    """
+    """``bikelib.<module>.<name>`` of every function and class in a module's ``__all__``."""
     names = []
     for info in pkgutil.walk_packages(bikelib.__path__, "bikelib."):
-        if any(part.startswith("_") for part in info.name.split(".")) or info.name.startswith(
-            "bikelib.exercises."
-        ):
+        if any(part.startswith("_") for part in info.name.split(".")):
             continue
         module = importlib.import_module(info.name)
         for name in getattr(module, "__all__", []):

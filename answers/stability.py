@@ -15,10 +15,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from .. import benchmark, canonical_matrices, characteristic_polynomial, eigenvalues
-from ..model import first_order_form
-from ..modes import characteristic_speeds, mode_shapes, track_modes
-from ..stable_speeds import stable_range_batch, stable_range_sweep
+from bikelib import benchmark, canonical_matrices, characteristic_polynomial, eigenvalues
+from bikelib.model import first_order_form
+from bikelib.modes import characteristic_speeds, mode_shapes, track_modes
+from bikelib.stable_speeds import stable_range_batch, stable_range_sweep
+
 from . import answer
 
 __all__ = [

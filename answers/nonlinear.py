@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import benchmark
+from bikelib import benchmark
+
 from . import answer
 
 __all__ = ["pitch_when_steered"]
@@ -29,6 +30,6 @@ def pitch_when_steered() -> float:
     >>> isinstance(pitch_when_steered(), float)  # the kind of answer, not its value or sign
     True
     """
-    from ..nonlinear import pitch_angle
+    from bikelib.nonlinear import pitch_angle
 
     return float(np.degrees(pitch_angle(benchmark(), 0.0, np.radians(30.0))))

@@ -15,18 +15,19 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from .. import BenchmarkParameters, benchmark, canonical_matrices, intermediate_quantities
-from ..model import state_matrices
-from ..stable_speeds import stable_range_batch
-from ..symbolic import dependence_table, symbolic_matrices
-from ..thesis import thesis_quantities
+from bikelib import benchmark, canonical_matrices, intermediate_quantities
+from bikelib.model import state_matrices
+from bikelib.parameters import with_rear_load
+from bikelib.stable_speeds import stable_range_batch
+from bikelib.symbolic import dependence_table, symbolic_matrices
+from bikelib.thesis import thesis_quantities
+
 from . import answer
 
 __all__ = [
     "normal_trail",
     "rear_frame_iyy_range",
     "CARGO_LOAD",
-    "with_rear_load",
     "cargo_com_height",
     "point_mass_fall_rate",
     "steer_gravity_stiffness",
@@ -81,51 +82,6 @@ def rear_frame_iyy_range() -> np.ndarray:
 
 #: The load of the cargo exercise: mass [kg], x ahead of the rear contact [m], height [m].
 CARGO_LOAD = (20.0, 0.0, 0.6)
-
-
-def with_rear_load(p: BenchmarkParameters, m: float, x: float, height: float) -> BenchmarkParameters:
-    """The bicycle ``p`` with a point mass ``m`` [kg] at ``(x, height)`` [m] fixed to the rear frame.
-
-    The load joins the rear frame: its mass, centre of mass and (by the
-    parallel-axis theorem) its inertia about the new centre of mass.
-
-    Parameters
-    ----------
-    p
-        The bicycle.
-    m
-        Mass of the load [kg].
-    x
-        Position of the load forward of the rear contact point [m].
-    height
-        Height of the load above the ground [m].
-
-    Returns
-    -------
-    BenchmarkParameters
-        ``p`` with the rear frame's ``mB``, ``xB``, ``zB`` and inertia
-        replaced; the other parameters unchanged.
-
-    Examples
-    --------
-    >>> loaded = with_rear_load(benchmark(), *CARGO_LOAD)
-    >>> loaded.mB == benchmark().mB + CARGO_LOAD[0]
-    True
-    """
-    z = -height  # z points down
-    mB = p.mB + m
-    xB, zB = (p.mB * p.xB + m * x) / mB, (p.mB * p.zB + m * z) / mB
-    # each part's offset from the new centre of mass
-    (dx1, dz1), (dx2, dz2) = (p.xB - xB, p.zB - zB), (x - xB, z - zB)
-    return p.replace(
-        mB=mB,
-        xB=xB,
-        zB=zB,
-        IBxx=p.IBxx + p.mB * dz1**2 + m * dz2**2,
-        IByy=p.IByy + p.mB * (dx1**2 + dz1**2) + m * (dx2**2 + dz2**2),
-        IBzz=p.IBzz + p.mB * dx1**2 + m * dx2**2,
-        IBxz=p.IBxz - p.mB * dx1 * dz1 - m * dx2 * dz2,
-    )
 
 
 @answer(

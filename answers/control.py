@@ -11,11 +11,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from .. import STATE_NAMES, benchmark, state_matrices
-from ..controllability import input_matrix, output_matrix, uncontrollable_speeds, unobservable_speeds
-from ..design import bryson_weights, lqe, lqr_schedule
-from ..simulation import MAXIMA, PATH_STATE, TORQUE_MAX, lane_change, path_matrices, push_recovery
-from ..stable_speeds import stable_range_batch
+from bikelib import STATE_NAMES, benchmark, state_matrices
+from bikelib.controllability import input_matrix, output_matrix, uncontrollable_speeds, unobservable_speeds
+from bikelib.design import bryson_weights, lqe, lqr_schedule
+from bikelib.simulation import MAXIMA, PATH_STATE, TORQUE_MAX, lane_change, path_matrices, push_recovery
+from bikelib.stable_speeds import stable_range_batch
+
 from . import answer
 
 #: The two-state system :math:`\dot x = Ax + bu` of the worked PBH example

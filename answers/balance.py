@@ -10,10 +10,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .. import benchmark
-from ..model import intermediate_quantities
-from ..parameters import two_mass_skate
-from ..stable_speeds import stable_range_batch, stable_speed_intervals
+from bikelib import benchmark
+from bikelib.model import intermediate_quantities
+from bikelib.parameters import two_mass_skate
+from bikelib.stable_speeds import stable_range_batch, stable_speed_intervals
+
 from . import answer
 
 __all__ = ["tms_steer_torque", "front_spin_weave_speed", "tms_negative_trail_lowest_weave"]

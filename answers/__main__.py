@@ -1,0 +1,7 @@
+"""``python -m answers``: write the encoded answers that ``bikelib.exercises.check`` reads."""
+
+import sys
+
+from answers import main
+
+sys.exit(main())
