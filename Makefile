@@ -30,7 +30,7 @@ shutil.copy(licence.locate(), dest / "LICENSE")
 endef
 export MATHJAX_COPY
 
-.PHONY: book test check lint bench clean help mathjax student pdf tex-packages assignments
+.PHONY: book test check lint bench clean help mathjax student pdf tex-packages assignments grade key
 
 help:
 	@echo "make book   build the HTML site into _build/html (warnings are errors)"
@@ -46,6 +46,8 @@ help:
 	@echo "make mathjax  install the site's own copy of MathJax (done by make book)"
 	@echo "make assignments  the graded problem sets (otter-grader) into _build/assignments/<set>/:"
 	@echo "            student/ (hand out) and autograder/ (keep); offline, no Docker"
+	@echo "make grade SET=<set> SUBMISSIONS=<folder>  grade a class into _build/grades/<set>.csv"
+	@echo "make key SET=<set> STUDENT=<id>  one student's bicycle and answers (instructors only)"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -93,7 +95,7 @@ test: lint $(MATHJAX_STAMP)
 
 # The everyday loop: no notebook is executed, no book is built, no browser.
 check: lint
-	$(ONE_THREAD) $(BIN)/python -m pytest -q -m "not slow" bikelib scripts tests \
+	$(ONE_THREAD) $(BIN)/python -m pytest -q -m "not slow" bikelib answers scripts tests \
 	  --ignore=tests/browser --ignore=tests/test_student_edition.py
 
 lint: $(STAMP)
@@ -115,8 +117,21 @@ student: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/python scripts/student_edition.py
 
 # The graded problem sets of assignments/ (otter-grader, book/instructors.md): for each set,
-# _build/assignments/<set>/student/ (the notebook to hand out: no solutions, public tests only)
-# and autograder/ (the solution notebook and <set>-autograder.zip with the hidden tests). The
-# solutions are graded once to check them (locally, as otter run: no Docker, nothing fetched).
+# _build/assignments/<set>/student/ (hand out: the notebook without solutions, with its public
+# checks, bikelib's wheel and the pinned requirements) and autograder/ (the solution notebook).
 assignments: $(STAMP)
 	$(BIN)/python assignments/build.py
+
+# Grade a class: every <student id>.ipynb or .zip in SUBMISSIONS, each student's answers computed
+# for their own bicycle (assignments/key.py), offline, no Docker, two at a time by default:
+# _build/grades/<set>.csv. `make key SET=stability STUDENT=20261234` prints one student's answers.
+SET ?=
+SUBMISSIONS ?=
+STUDENT ?=
+grade: $(STAMP)
+	@test -n "$(SET)" -a -n "$(SUBMISSIONS)" || { echo "usage: make grade SET=<set> SUBMISSIONS=<folder>"; exit 2; }
+	$(ONE_THREAD) $(BIN)/python -m assignments.grade $(SET) $(SUBMISSIONS)
+
+key: $(STAMP)
+	@test -n "$(SET)" -a -n "$(STUDENT)" || { echo "usage: make key SET=<set> STUDENT=<student id>"; exit 2; }
+	$(BIN)/python -m assignments.grade $(SET) --key $(STUDENT)

@@ -4,14 +4,17 @@ Each set ``NAME`` is one master notebook, ``assignments/NAME/NAME.ipynb``: the q
 solutions, public tests (shown to students) and hidden tests (``# HIDDEN``), in Otter Assign's
 format. ``otter assign`` turns it into ``_build/assignments/NAME/``:
 
-- ``student/NAME.ipynb``: the notebook to hand out, without solutions and with the public tests
-  only (in its metadata, run by its ``grader.check`` cells);
+- ``student/NAME.ipynb``: the notebook to hand out, without solutions, with the public tests
+  (in its metadata, run by its ``grader.check`` cells), and beside it what a student installs
+  it with: ``requirements.txt`` (the pinned versions, otter-grader included, and bikelib's
+  wheel, which is in the folder) and ``README.txt``;
 - ``autograder/NAME.ipynb``: the solution notebook (instructors only);
-- ``autograder/NAME-autograder.zip``: every test, hidden ones included, and Otter's configuration;
-  ``otter run -a`` that zip grades a submission locally, in this environment, without Docker.
+- ``autograder/NAME-autograder.zip``: Otter's own autograder, which holds the public tests only
+  (every question is worth 0 points to Otter). The grades come from ``make grade``
+  (``assignments/grade.py``), which computes each student's answers itself.
 
-After writing them it grades the solution notebook (it must get full marks) and checks that no
-solution and no hidden test is in the student notebook (:func:`leaks`). Nothing is fetched.
+After writing them Otter runs the solution notebook's public tests (they must pass), and this
+script checks that no solution is in the student notebook (:func:`leaks`). Nothing is fetched.
 
     python assignments/build.py                # every set
     python assignments/build.py stability      # one set
@@ -22,13 +25,17 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures
+import importlib.util
 import json
 import multiprocessing
 import os
 import re
+import shutil
 import sys
+import tempfile
 import zipfile
 from pathlib import Path
+from typing import Any
 
 import nbformat
 
@@ -164,19 +171,48 @@ def leaks(set_dir: Path) -> list[str]:
     return problems
 
 
-def grade(submission: Path, zip_path: Path) -> dict:
-    """Grade one submission locally (``otter.api.grade_submission``, no Docker).
+def _site_download() -> Any:
+    """``book/_ext/site_download.py``, the site's download, whose wheel and pins the sets share."""
+    spec = importlib.util.spec_from_file_location(
+        "site_download", HERE.parent / "book" / "_ext" / "site_download.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
-    Returns ``{"total": ..., "possible": ..., "scores": {question: points}}``.
-    """
-    from otter.api import grade_submission
 
-    results = grade_submission(str(submission), str(zip_path), quiet=True)
-    return {
-        "total": results.total,
-        "possible": results.possible,
-        "scores": {q: results.get_score(q) for q in results.test_files},
-    }
+HANDOUT_README = """\
+Problem set {name} of "Bicycle stability and control".
+With Python 3.11 or newer, in this folder:
+
+    python3 -m venv .venv && .venv/bin/pip install -r requirements.txt
+    .venv/bin/jupyter lab {name}.ipynb
+
+(On Windows: .venv\\Scripts\\pip and .venv\\Scripts\\jupyter.) The first command installs
+bikelib (the wheel in this folder), otter-grader (the notebook's checks) and the versions of
+NumPy, SciPy, SymPy, python-control, matplotlib and JupyterLab the book was built with.
+Write your student ID in the notebook's first question, answer the questions, run the last
+cell and hand in the zip file it writes, named <your student ID>.zip, with question 6 on
+paper or as a PDF.
+"""
+
+
+def handout(set_dirs: list[Path]) -> None:
+    """Put bikelib's wheel, ``requirements.txt`` and ``README.txt`` beside each student notebook."""
+    download = _site_download()
+    root = download.package_root()
+    with tempfile.TemporaryDirectory() as tmp:
+        wheel = download.build_wheel(root, Path(tmp))
+        requirements = "\n".join([*download.pinned_requirements(root), f"./{wheel.name}"]) + "\n"
+        for set_dir in set_dirs:
+            student = Path(set_dir) / "student"
+            for old in student.glob("bikelib-*.whl"):
+                old.unlink()
+            shutil.copy(wheel, student / wheel.name)
+            (student / "requirements.txt").write_text(requirements, encoding="utf-8")
+            (student / "README.txt").write_text(
+                HANDOUT_README.format(name=Path(set_dir).name), encoding="utf-8"
+            )
 
 
 def _build_one(name: str, out: Path, run_tests: bool) -> tuple[str, list[str]]:
@@ -206,6 +242,7 @@ def main(argv: list[str] | None = None) -> int:
     with worker_pool(len(args.sets)) as pool:
         jobs = [pool.submit(_build_one, name, args.out, not args.no_run_tests) for name in args.sets]
         results = [job.result() for job in jobs]
+    handout([Path(args.out) / name for name, _ in results])
     problems = [p for _, found in results for p in found]
     for name, _ in results:
         print(f"{name}: {args.out / name}/student (hand out), {args.out / name}/autograder (keep)")
