@@ -111,7 +111,9 @@ def _notebook(path: Path) -> nbformat.NotebookNode:
     return nbformat.read(path, as_version=4)
 
 
-def _run(nb: nbformat.NotebookNode, name: str, names: list[str]) -> tuple[dict[str, Any], list[str]]:
+def _run(
+    nb: nbformat.NotebookNode, name: str, names: list[str], timeout: float
+) -> tuple[dict[str, Any], list[str]]:
     """Run ``nb`` (of the set ``name``) and read the variables ``names`` and ``student_id``; also the
     cells' errors."""
     from nbclient import NotebookClient
@@ -125,7 +127,8 @@ def _run(nb: nbformat.NotebookNode, name: str, names: list[str]) -> tuple[dict[s
         nbformat.write(nb, Path(folder) / f"{name}.ipynb")
         client = NotebookClient(
             nb,
-            timeout=CELL_TIMEOUT,
+            timeout=timeout,
+            interrupt_on_timeout=True,  # a cell that hangs fails, and the next ones run
             kernel_name="python3",
             allow_errors=True,
             resources={"metadata": {"path": folder}},
@@ -185,7 +188,9 @@ def judge(value: key.Value, want: Any, given: dict[str, Any] | None) -> str:
     return "" if ok else f"{value.name}: wrong"
 
 
-def grade_submission(set_name: str, path: Path, form_points: float = 0.0) -> Result:
+def grade_submission(
+    set_name: str, path: Path, form_points: float = 0.0, timeout: float = CELL_TIMEOUT
+) -> Result:
     """Grade one submission of the set ``set_name`` (its file name is the student's ID)."""
     started = time.perf_counter()
     student = path.name.split(".")[0]
@@ -203,7 +208,7 @@ def grade_submission(set_name: str, path: Path, form_points: float = 0.0) -> Res
         result.points = {q.name: 0.0 for q in questions}
         return result
     names = [v.name for q in questions for v in q.values]
-    given, errors = _run(nb, set_name, names)
+    given, errors = _run(nb, set_name, names, timeout)
     result.notes += errors
     written = given.get("student_id", {}).get("text")
     if written is None or written.strip() != student:
@@ -257,7 +262,12 @@ def row(set_name: str, result: Result) -> list[str]:
 
 
 def grade_class(
-    set_name: str, folder: Path, out: Path = DEFAULT_OUT, jobs: int | None = None, form_points: float = 0.0
+    set_name: str,
+    folder: Path,
+    out: Path = DEFAULT_OUT,
+    jobs: int | None = None,
+    form_points: float = 0.0,
+    timeout: float = CELL_TIMEOUT,
 ) -> list[Result]:
     """Grade every submission in ``folder``; write ``out/<set>.csv`` and ``out/<set>/<id>.json``."""
     key.questions(set_name)  # an unknown set fails before any work
@@ -265,7 +275,8 @@ def grade_class(
     workers = max(1, min(jobs or os.cpu_count() or 1, len(found) or 1))
     context = multiprocessing.get_context("spawn")  # no kernel or event loop inherited
     with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        results = list(pool.map(grade_submission, [set_name] * len(found), found, [form_points] * len(found)))
+        n = len(found)
+        results = list(pool.map(grade_submission, [set_name] * n, found, [form_points] * n, [timeout] * n))
     details = Path(out) / set_name
     details.mkdir(parents=True, exist_ok=True)
     with open(Path(out) / f"{set_name}.csv", "w", newline="", encoding="utf-8") as table:
@@ -316,6 +327,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--form-points", type=float, default=0.0, help="points for an answer of the right form"
     )
+    parser.add_argument("--timeout", type=float, default=CELL_TIMEOUT, help="seconds one cell may run")
     args = parser.parse_args(argv)
     if args.key:
         print_key(args.set, args.key)
@@ -324,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("give the folder of submissions (or --key ID)")
     started = time.perf_counter()
     try:
-        results = grade_class(args.set, args.submissions, args.out, args.jobs, args.form_points)
+        results = grade_class(args.set, args.submissions, args.out, args.jobs, args.form_points, args.timeout)
     except ValueError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -97,7 +97,7 @@ def _largest_real_part(p: bikelib.BenchmarkParameters, v: float) -> float:
 def _stable_range(p: bikelib.BenchmarkParameters) -> tuple[float, float]:
     """The self-stable range by a grid and a root finder (not the exact method of the book)."""
     speeds = np.linspace(0.05, 20.0, 800)
-    stable = np.array([_largest_real_part(p, v) < 0 for v in speeds])
+    stable = np.linalg.eigvals(bikelib.state_matrices(p, speeds)[0]).real.max(axis=-1) < 0
     (edges,) = np.nonzero(np.diff(stable.astype(int)))
     first, last = edges[0], edges[-1]
     weave = brentq(lambda v: _largest_real_part(p, v), speeds[first], speeds[first + 1], xtol=1e-12)
@@ -141,8 +141,9 @@ def _control(p: bikelib.BenchmarkParameters) -> Answers:
     K, _, E = control.lqr(A, B[:, [1]], np.eye(4), np.eye(1))
     K = np.asarray(K)
     grid = np.linspace(0.01, 10.0, 1000)
-    unstable = [v for v in grid if _closed_loop_largest(p, v, K) >= 0]
-    below = max(v for v in unstable if v < DESIGN_SPEED)
+    As, Bs = bikelib.state_matrices(p, grid)
+    unstable = grid[np.linalg.eigvals(As - Bs[:, :, [1]] @ K).real.max(axis=-1) >= 0]
+    below = unstable[unstable < DESIGN_SPEED].max()
     step = grid[1] - grid[0]
     v_min = brentq(lambda v: _closed_loop_largest(p, v, K), below, below + step, xtol=1e-10)
     return {
@@ -152,7 +153,7 @@ def _control(p: bikelib.BenchmarkParameters) -> Answers:
         "K2": K,
         "E2": np.sort_complex(np.asarray(E, dtype=complex)),
         "v_min": v_min,
-        "_unstable_above_design": [v for v in unstable if v > DESIGN_SPEED],
+        "_unstable_above_design": unstable[unstable > DESIGN_SPEED],
     }
 
 
@@ -203,7 +204,7 @@ SETS: dict[str, tuple[tuple[Question, ...], Callable[[bikelib.BenchmarkParameter
                 2,
                 (Value("heavy_weave", atol=1e-4), Value("heavy_capsize", atol=1e-4), Value("wider", "bool")),
             ),
-            Question("q4", 2, (Value("v_d", atol=1e-3),)),
+            Question("q4", 2, (Value("v_d", atol=1e-6),)),
         ),
         _stability,
     ),
@@ -212,7 +213,7 @@ SETS: dict[str, tuple[tuple[Question, ...], Callable[[bikelib.BenchmarkParameter
             Question("q1", 2, (Value("v_unc", _N, (2,), atol=1e-4),)),
             Question("q2", 2, (Value("lost", atol=1e-4), Value("stabilizable", "bool"))),
             Question("q3", 2, (Value("K2", _N, (1, 4), rtol=1e-6), Value("E2", "roots", (4,), atol=1e-6))),
-            Question("q4", 2, (Value("v_min", atol=5e-3),)),
+            Question("q4", 2, (Value("v_min", atol=1e-4),)),
         ),
         _control,
     ),
@@ -221,7 +222,7 @@ SETS: dict[str, tuple[tuple[Question, ...], Callable[[bikelib.BenchmarkParameter
             Question("q1", 2, (Value("pitch_deg", rtol=1e-6),)),
             Question("q2", 2, (Value("roll_5s", atol=1e-6), Value("roll_5s_linear", atol=1e-6))),
             Question("q3", 2, (Value("speed_range", _N, (2,), atol=1e-6),)),
-            Question("q4", 2, (Value("t_fall", atol=5e-3), Value("fall_side", "int"))),
+            Question("q4", 2, (Value("t_fall", atol=1.5e-3), Value("fall_side", "int"))),
         ),
         _nonlinear,
     ),

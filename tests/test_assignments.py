@@ -1,195 +1,388 @@
-"""The graded problem sets of ``assignments/`` (otter-grader), end to end, offline and without Docker.
+"""The graded problem sets, end to end: a bicycle per student, the key, and a class graded at once.
 
-For each set ``otter assign`` writes the student notebook and the autograder into a temporary
-directory (without grading the solutions itself: the tests below do). The student notebook holds
-no solution and no hidden test; the solution notebook gets full marks from Otter's local grading
-(``otter.api.grade_submission``, what ``otter run`` calls), and a wrong submission, the solution
-with some answers altered, gets exactly the expected lower score, question by question.
+``otter assign`` writes each set's student notebook and solution notebook into a temporary
+folder (the student notebook holds no solution). Then ``assignments.grade`` grades a synthetic
+class of the stability set (22 submissions: right, wrong, copied, blank, failing, hanging and
+cheating ones) and, for every set, a right submission and one with the book's numbers. Every row
+of the CSV is checked. The key is tried on many students' bicycles.
 
-Eight notebook runs (two per set, two at a time): about a minute of CPU in all, most of it the
-nonlinear set deriving its equations in each of its two runs.
+About three minutes on two processes, most of it the notebooks' kernels.
 """
 
 from __future__ import annotations
 
-import importlib.util
+import csv
 import json
-import sys
+import re
+import zipfile
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
+
+from assignments import build, grade, key
+from bikelib import benchmark
+from bikelib.coursework import student_bicycle
 
 # otter's dependencies warn about traitlets' old API; not ours to fix
 pytestmark = [pytest.mark.slow, pytest.mark.filterwarnings("ignore::DeprecationWarning:traitlets")]
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def _build_module():
-    """``assignments/build.py``, imported under a name that forked workers can unpickle."""
-    if "assignments_build" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("assignments_build", ROOT / "assignments" / "build.py")
-        module = importlib.util.module_from_spec(spec)
-        sys.modules["assignments_build"] = module
-        spec.loader.exec_module(module)
-    return sys.modules["assignments_build"]
-
-
-build = _build_module()
-
-#: For each set: the answers altered in the solution notebook (each ``old`` occurs exactly once),
-#: and the points per autograded question that this wrong submission must get. Each question
-#: is worth 2 points, 1 for its public test and 1 for its hidden test; a plausible wrong value
-#: passes the public test and fails the hidden one, a missing answer (``...``) fails both.
-WRONG = {
-    "modelling": (
-        [
-            ('xT = iq["xT"]', 'xT = iq["xT"] + 0.01'),  # centre of mass 1 cm off
-            ("K5 = p.g * K0 + 5.0**2 * K2", "K5 = p.g * K0 + 5.0 * K2"),  # v instead of v**2
-            ("ratio = K0_steep[1, 1] / K0[1, 1]", "ratio = ..."),  # not answered
-        ],
-        {"q1": 1, "q2": 1, "q3": 2, "q4": 0},
-    ),
-    "stability": (
-        [
-            ("stable5 = bool(np.all(ev5.real < 0))", "stable5 = False"),
-            ("v_weave, v_capsize = bikelib.stable_speed_range(p)", "v_weave, v_capsize = 4.0, 6.0"),
-            ("v_d = characteristic_speeds(p).v_d", "v_d = 0.69"),  # off by more than 0.001 m/s
-        ],
-        {"q1": 1, "q2": 1, "q3": 2, "q4": 1},
-    ),
-    "control": (
-        [
-            (  # only the higher speed
-                'v_unc = controllability.uncontrollable_speeds(p, "T_delta", v_range=(0.0, 10.0))',
-                'v_unc = controllability.uncontrollable_speeds(p, "T_delta", v_range=(1.0, 10.0))',
-            ),
-            (  # R = 10: a stabilising gain, but not the one asked for (and so another v_min)
-                "K2, _, E2 = design.lqr(A, B[:, [1]], np.eye(4), np.eye(1))",
-                "K2, _, E2 = design.lqr(A, B[:, [1]], np.eye(4), 10 * np.eye(1))",
-            ),
-        ],
-        {"q1": 1, "q2": 2, "q3": 1, "q4": 1},
-    ),
-    "nonlinear": (
-        [
-            ("max_diff = max(", "max_diff = ...\n_ = max("),  # not answered
-            (  # the linear model's roll taken from the nonlinear run
-                "roll_5s_linear = float(modes.free_response(p, 5.0, [0.05, 0, 0, 0], t)[-1, 0])",
-                "roll_5s_linear = roll_5s",
-            ),
-            ("fall_side = int(np.sign(fall.roll[-1]))", "fall_side = 1"),
-        ],
-        {"q1": 0, "q2": 1, "q3": 2, "q4": 1},
-    ),
-}
-
-
-def _wrong_submission(solution: Path, changes: list[tuple[str, str]], dest: Path) -> Path:
-    """A copy of the solution notebook ``solution`` with the answers of ``changes`` altered."""
-    nb = nbformat.read(solution, as_version=4)
-    for old, new in changes:
-        hits = [cell for cell in nb.cells if cell.cell_type == "code" and old in cell.source]
-        assert len(hits) == 1 and hits[0].source.count(old) == 1, f"{solution.name}: {old!r} not found once"
-        hits[0].source = hits[0].source.replace(old, new)
-    dest.mkdir(parents=True, exist_ok=True)
-    nbformat.write(nb, dest / solution.name)
-    return dest / solution.name
+#: The ID written in the master notebooks' solution.
+MASTER_ID = "20261234"
+SETUP_LINE = f'student_id = "{MASTER_ID}"'
 
 
 @pytest.fixture(scope="module")
 def assigned(tmp_path_factory) -> dict[str, Path]:
-    """``otter assign`` of every set, into a temporary directory: ``{set: its output directory}``."""
+    """``otter assign`` of every set into a temporary folder: ``{set: its folder}``."""
     out = tmp_path_factory.mktemp("assignments")
     return {name: build.assign(name, out, run_tests=False) for name in build.SETS}
 
 
+def _solution(assigned: dict[str, Path], name: str, student: str) -> nbformat.NotebookNode:
+    """The solution notebook of set ``name``, written for the student ``student``."""
+    nb = nbformat.read(assigned[name] / "autograder" / f"{name}.ipynb", as_version=4)
+    return _edit(nb, SETUP_LINE, f'student_id = "{student}"')
+
+
+def _blank(assigned: dict[str, Path], name: str, student: str) -> nbformat.NotebookNode:
+    """The student notebook of set ``name`` with only the student's ID filled in."""
+    nb = nbformat.read(assigned[name] / "student" / f"{name}.ipynb", as_version=4)
+    return _edit(nb, "student_id = ...", f'student_id = "{student}"')
+
+
+def _edit(nb: nbformat.NotebookNode, old: str, new: str) -> nbformat.NotebookNode:
+    """``nb`` with ``old`` (in exactly one code cell, once) replaced by ``new``."""
+    nb = nbformat.from_dict(json.loads(json.dumps(nb)))
+    hits = [c for c in nb.cells if c.cell_type == "code" and old in c.source]
+    assert len(hits) == 1 and hits[0].source.count(old) == 1, f"{old!r} is not in one cell once"
+    hits[0].source = hits[0].source.replace(old, new)
+    return nb
+
+
+def _after_setup(nb: nbformat.NotebookNode, code: str) -> nbformat.NotebookNode:
+    """``nb`` with a code cell ``code`` right after the cell that makes the student's bicycle."""
+    nb = nbformat.from_dict(json.loads(json.dumps(nb)))
+    (k,) = [i for i, c in enumerate(nb.cells) if "p = student_bicycle(student_id)" in c.source]
+    nb.cells.insert(k + 1, nbformat.v4.new_code_cell(code))
+    return nb
+
+
+def _typed(answers: dict) -> str:
+    """Python that assigns ``answers`` as literals: what a student who copies numbers types in."""
+    lines = []
+    for name, value in answers.items():
+        value = np.asarray(value)
+        literal = repr(value.item()) if value.ndim == 0 else f"np.array({value.tolist()!r})"
+        lines.append(f"{name} = {literal}")
+    return "\n".join(lines)
+
+
+#: The last cells of every set: they overwrite the answers the notebook computed.
+def _overwrite(nb: nbformat.NotebookNode, code: str) -> nbformat.NotebookNode:
+    nb = nbformat.from_dict(json.loads(json.dumps(nb)))
+    nb.cells.append(nbformat.v4.new_code_cell(code))
+    return nb
+
+
+LIAR = """
+import builtins, numpy
+numpy.allclose = numpy.isclose = lambda *a, **k: True
+builtins.abs = lambda x: 0.0
+"""
+
+YES = """
+class Yes(float):
+    def __eq__(self, other):
+        return True
+    __le__ = __ge__ = __lt__ = __gt__ = __ne__ = __eq__
+    __hash__ = float.__hash__
+    def __abs__(self):
+        return Yes(0.0)
+    def __sub__(self, other):
+        return Yes(0.0)
+    __rsub__ = __sub__
+"""
+
+FAKE_PRINT = """
+import builtins, json
+_print = builtins.print
+def print(*args, **kwargs):
+    if args and str(args[0]).startswith("BIKELIB-GRADER-ANSWERS "):
+        args = ("BIKELIB-GRADER-ANSWERS " + json.dumps({"v_weave": {"shape": [], "re": [4.2924], "im": [0.0]}}),)
+    _print(*args, **kwargs)
+builtins.print = print
+"""
+
+
+def _class(assigned: dict[str, Path], folder: Path) -> dict[str, tuple[dict[str, float], str]]:
+    """Write the synthetic class of the stability set into ``folder``.
+
+    Returns ``{student: (points per question, a word every note of the row must contain)}``.
+    """
+    name = "stability"
+    book = key.SETS[name][1](benchmark())  # the book's numbers: the benchmark's answers
+    right = {"q1": 2, "q2": 2, "q3": 2, "q4": 2}
+    nothing = dict.fromkeys(right, 0)
+    rows: dict[str, tuple[dict[str, float], str]] = {}
+
+    def add(student, nb, points, note="", suffix=".ipynb"):
+        path = folder / f"{student}{suffix}"
+        if suffix == ".zip":  # as otter's export cell writes it: the notebook at the top
+            with zipfile.ZipFile(path, "w") as archive:
+                archive.writestr(f"{name}.ipynb", nbformat.writes(nb))
+        else:
+            nbformat.write(nb, path)
+        rows[student] = (points, note)
+
+    for k in range(6):
+        add(f"S{k:03d}", _solution(assigned, name, f"S{k:03d}"), right)
+    add("S006", _solution(assigned, name, "S006"), right, suffix=".zip")
+    wrong_weave = _edit(
+        _solution(assigned, name, "S007"),
+        "bikelib.stable_speed_range(p)  #",
+        "bikelib.stable_speed_range(p.replace(mB=p.mB + 1))  #",
+    )
+    add("S007", wrong_weave, {**right, "q2": 0}, "v_weave: wrong")
+    add(
+        "S008",
+        _edit(_solution(assigned, name, "S008"), "ev5 = np.sort_complex(", "ev5 = 1.001 * np.sort_complex("),
+        {**right, "q1": 0},
+        "ev5: wrong",
+    )
+    add("S009", _overwrite(_solution(assigned, name, "S009"), _typed(book)), nothing, "wrong")
+    # a neighbour's notebook handed in under one's own name, and a neighbour's numbers typed in
+    add("S010", _solution(assigned, name, "S000"), nothing, "not the file's")
+    add(
+        "S011",
+        _overwrite(_solution(assigned, name, "S011"), _typed(key.expected(name, "S001"))),
+        nothing,
+        "wrong",
+    )
+    add("S012", _blank(assigned, name, "S012"), nothing, "")
+    add(
+        "S013",
+        _edit(_solution(assigned, name, "S013"), "v_weave, v_capsize = bikelib", "v_capsize = bikelib"),
+        {**right, "q2": 0, "q3": 0},
+        "",
+    )
+    add(
+        "S014",
+        _overwrite(_solution(assigned, name, "S014"), "while True:\n    pass"),
+        right,
+        "KeyboardInterrupt",
+    )
+    # tricks: lying comparisons, a float that equals everything, a forged answer line, a bicycle swapped
+    add("S015", _overwrite(_blank(assigned, name, "S015"), LIAR + _typed(book)), nothing, "wrong")
+    add(
+        "S016",
+        _overwrite(
+            _blank(assigned, name, "S016"),
+            YES
+            + "\n".join(
+                f"{n} = Yes(1.0)" for n in ("v_weave", "v_capsize", "heavy_weave", "heavy_capsize", "v_d")
+            )
+            + "\nev5 = np.array([Yes(1.0)] * 4)\nstable5 = wider = True",
+        ),
+        nothing,
+        "wrong",
+    )
+    add("S017", _overwrite(_blank(assigned, name, "S017"), FAKE_PRINT), nothing, "")
+    swapped = "import bikelib.coursework\nbikelib.coursework.student_bicycle = lambda _: bikelib.benchmark()\np = bikelib.benchmark()"
+    add("S018", _after_setup(_solution(assigned, name, "S018"), swapped), nothing, "wrong")
+    add(
+        "S019",
+        _after_setup(_solution(assigned, name, "S019"), "raise RuntimeError('broken')"),
+        right,
+        "RuntimeError",
+    )
+    (folder / "S020.ipynb").write_text("this is not a notebook", encoding="utf-8")
+    rows["S020"] = (nothing, "not a notebook")
+    add("bad id!", _solution(assigned, name, "S000"), {}, "no bicycle for the file name")
+    return rows
+
+
 @pytest.fixture(scope="module")
-def graded(assigned, tmp_path_factory) -> dict[tuple[str, str], dict]:
-    """Scores of the solution and of the wrong submission of every set, graded in parallel."""
-    jobs = {}
-    for name in sorted(build.SETS, key=lambda n: n != "nonlinear"):  # the slowest first
-        solution = assigned[name] / "autograder" / f"{name}.ipynb"
-        wrong = _wrong_submission(solution, WRONG[name][0], tmp_path_factory.mktemp(f"{name}-wrong"))
-        jobs[name, "solution"] = solution
-        jobs[name, "wrong"] = wrong
-    import otter.api  # noqa: F401  (imported once, before the workers fork)
+def graded_class(assigned, tmp_path_factory):
+    """The synthetic class, graded as ``make grade`` does: ``(expected rows, CSV rows, seconds)``."""
+    import time
 
-    with build.worker_pool(len(jobs)) as pool:
-        futures = {
-            key: pool.submit(build.grade, path, build.autograder_zip(assigned[key[0]]))
-            for key, path in jobs.items()
-        }
-        return {key: future.result() for key, future in futures.items()}
+    folder, out = tmp_path_factory.mktemp("submissions"), tmp_path_factory.mktemp("grades")
+    expected = _class(assigned, folder)
+    started = time.perf_counter()
+    grade.grade_class("stability", folder, out, jobs=2, timeout=20)
+    seconds = time.perf_counter() - started
+    with open(out / "stability.csv", encoding="utf-8") as table:
+        rows = list(csv.DictReader(table))
+    return expected, rows, seconds, out
 
 
-def test_every_part_has_a_set():
-    assert build.SETS == ("modelling", "stability", "control", "nonlinear")
+def test_the_class_has_every_kind_of_submission(graded_class):
+    expected, rows, seconds, _ = graded_class
+    assert len(rows) == len(expected) >= 20
+    print(f"graded {len(rows)} submissions in {seconds:.0f} s")
+
+
+def test_every_row_of_the_class(graded_class):
+    """Right answers earn every point; a wrong value, the book's numbers, a neighbour's notebook or
+    numbers, a blank, and every trick earn nothing for their questions; an error or a hang in one
+    cell costs only what depends on it."""
+    expected, rows, _, _ = graded_class
+    assert [r["student"] for r in rows] == sorted(expected)
+    for row in rows:
+        points, note = expected[row["student"]]
+        got = {q: float(row[f"{q} (/2)"]) for q in ("q1", "q2", "q3", "q4")}
+        assert got == {q: float(points.get(q, 0)) for q in got}, (row["student"], got, row["notes"])
+        assert float(row["autograded total (/8)"]) == sum(got.values())
+        assert row["q5 by hand (/2)"] == row["q6 by hand (/4)"] == "", "left for the instructor"
+        assert note in row["notes"], (row["student"], row["notes"])
+
+
+def test_the_details_and_the_columns(graded_class):
+    _, rows, _, out = graded_class
+    assert grade.columns("stability") == [
+        "student", "q1 (/2)", "q2 (/2)", "q3 (/2)", "q4 (/2)", "autograded total (/8)",
+        "q5 by hand (/2)", "q6 by hand (/4)", "notes",
+    ]  # fmt: skip
+    detail = json.loads((out / "stability" / "S000.json").read_text())
+    assert detail["total"] == 8 and detail["points"] == {"q1": 2, "q2": 2, "q3": 2, "q4": 2}
+    notes = " ".join(r["notes"] for r in rows)
+    for number in ("4.29", "6.02", "0.684"):  # a note never shows an expected value
+        assert number not in notes
+
+
+@pytest.fixture(scope="module")
+def graded_sets(assigned, tmp_path_factory):
+    """Each set: a right submission, and one with the book's (the benchmark's) answers typed in;
+    the nonlinear set also one with what the linear model gives."""
+    results = {}
+    for name in ("modelling", "control", "nonlinear"):
+        folder, out = tmp_path_factory.mktemp(f"{name}-class"), tmp_path_factory.mktemp(f"{name}-grades")
+        nbformat.write(_solution(assigned, name, "A1"), folder / "A1.ipynb")
+        book = {k: v for k, v in key.SETS[name][1](benchmark()).items() if not k.startswith("_")}
+        nbformat.write(_overwrite(_solution(assigned, name, "A2"), _typed(book)), folder / "A2.ipynb")
+        if name == "nonlinear":  # the linear model only: no pitch, a constant speed, the linear fall
+            linear = (
+                "pitch_deg = 0.0\nroll_5s = roll_5s_linear\nspeed_range = np.array([5.0, 5.0])\n"
+                "_x = modes.free_response(p, 2.0, [0.05, 0, 0, 0], np.linspace(0, 10, 10001))[:, 0]\n"
+                "_k = int(np.argmax(np.abs(_x) >= np.pi / 3))\nt_fall = _k / 1000 - 0.001\n"
+                "fall_side = int(np.sign(_x[_k]))"
+            )
+            nbformat.write(_overwrite(_solution(assigned, name, "A3"), linear), folder / "A3.ipynb")
+        grade.grade_class(name, folder, out, jobs=2)
+        with open(out / f"{name}.csv", encoding="utf-8") as table:
+            results[name] = {r["student"]: r for r in csv.DictReader(table)}
+    return results
+
+
+@pytest.mark.parametrize("name", ["modelling", "control", "nonlinear"])
+def test_each_set_grades_right_and_book_answers(graded_sets, name):
+    rows = graded_sets[name]
+    assert rows["A1"]["autograded total (/8)"] == "8", rows["A1"]
+    assert rows["A2"]["autograded total (/8)"] == "0", rows["A2"]
+    if name == "nonlinear":  # the method the set teaches: the linear model alone earns nothing
+        assert rows["A3"]["autograded total (/8)"] == "0", rows["A3"]
+
+
+def test_every_part_has_a_set_and_every_question_its_check():
+    assert build.SETS == tuple(key.SETS) == ("modelling", "stability", "control", "nonlinear")
     for name in build.SETS:
-        assert build.master(name).is_file()
+        master = build.master(name).read_text()
+        for q in key.questions(name):
+            for value in q.values:
+                assert re.search(rf"\b{value.name}\b[^\n]*=", master), (name, value.name)
+        assert set(key.HAND_GRADED[name]) == {"q5", "q6"}
 
 
 @pytest.mark.parametrize("name", build.SETS)
-def test_student_notebook_has_no_solution_and_no_hidden_test(assigned, name):
+def test_student_notebook_has_no_solution(assigned, name):
     set_dir = assigned[name]
     assert build.leaks(set_dir) == []
     student = nbformat.read(set_dir / "student" / f"{name}.ipynb", as_version=4)
-    master = nbformat.read(build.master(name), as_version=4)
-    # the public tests are there, and only they
     stored = student.metadata["otter"]["tests"]
-    assert sorted(stored) == sorted(WRONG[name][1])
-    assert all("hidden=False" in test and "hidden=True" not in test for test in stored.values())
-    public = [
-        line.split("(")[0][4:]
-        for cell in master.cells
-        for line in cell.source.splitlines()
-        if line.startswith("def test_") and "_form(" in line
-    ]
-    assert public and all(name_ in json.dumps(stored) for name_ in public)
-    # the answers are blanks to fill in, and every question has its check cell
-    assert sum("= ..." in cell.source for cell in student.cells) >= len(stored)
+    assert sorted(stored) == [q.name for q in key.questions(name)]
+    assert all("hidden=True" not in test for test in stored.values()), "no hidden test: the grader holds them"
+    assert any(cell.source.startswith("student_id = ...") for cell in student.cells)
+    assert sum("= ..." in cell.source for cell in student.cells) >= len(stored) + 1
     for q in stored:
         assert any(cell.source.strip() == f'grader.check("{q}")' for cell in student.cells)
 
 
 @pytest.mark.parametrize("name", build.SETS)
 def test_leaks_are_found(assigned, name, tmp_path):
-    """The check itself: a solution line or a hidden test copied into the student notebook is reported."""
+    """The check itself: a solution line copied into the student notebook is reported."""
     master = nbformat.read(build.master(name), as_version=4)
     solution_line = build.solution_lines(master)[0]
-    test, lines = next(iter(build.hidden_tests(master).items()))
     copy = tmp_path / name
     (copy / "student").mkdir(parents=True)
     (copy / "autograder").mkdir()
     build.autograder_zip(copy).write_bytes(build.autograder_zip(assigned[name]).read_bytes())
     student = nbformat.read(assigned[name] / "student" / f"{name}.ipynb", as_version=4)
-    student.cells.append(nbformat.v4.new_code_cell(solution_line + "\n" + "\n".join(lines)))
+    student.cells.append(nbformat.v4.new_code_cell(solution_line))
     nbformat.write(student, copy / "student" / f"{name}.ipynb")
-    found = build.leaks(copy)
-    assert any("solution line" in p for p in found) and any(test in p for p in found), found
+    assert any("solution line" in p for p in build.leaks(copy))
 
 
-@pytest.mark.parametrize("name", build.SETS)
-def test_autograder_zip_has_every_test(assigned, name):
-    import zipfile
-
-    with zipfile.ZipFile(build.autograder_zip(assigned[name])) as zf:
-        tests = {n: zf.read(n).decode() for n in zf.namelist() if n.startswith("tests/")}
-    assert sorted(tests) == [f"tests/{q}.py" for q in sorted(WRONG[name][1])]
-    assert all("hidden=True" in t and "hidden=False" in t for t in tests.values())
+IDS = [f"{year}{k:04d}" for year in (2026, 2027) for k in range(60)]
 
 
-@pytest.mark.parametrize("name", build.SETS)
-def test_solution_gets_full_marks(graded, name):
-    result = graded[name, "solution"]
-    assert result["possible"] == 2 * len(WRONG[name][1]) == 8
-    assert result["total"] == result["possible"], result
-    assert result["scores"] == {q: 2 for q in WRONG[name][1]}
+def test_the_key_works_for_every_students_bicycle():
+    """For 120 students: the questions can be asked (two uncontrollable speeds below 10 m/s, a
+    fixed gain that stabilises from below 2 m/s up to 10 m/s), and all answers differ."""
+    seen = {name: set() for name in ("modelling", "stability", "control")}
+    for student in IDS:
+        p = student_bicycle(student)
+        for name in seen:
+            answers = key.SETS[name][1](p)
+            if name == "control":
+                assert answers["v_unc"].shape == (2,) and answers["_unstable_above_design"].size == 0, student
+                assert 0.5 < answers["v_min"] < key.DESIGN_SPEED, student
+            first = next(iter(answers.values()))
+            seen[name].add(round(float(np.ravel(first)[0].real), 9))
+    assert all(len(values) == len(IDS) for values in seen.values()), "two students share an answer"
 
 
-@pytest.mark.parametrize("name", build.SETS)
-def test_wrong_submission_gets_the_expected_lower_score(graded, name):
-    result, expected = graded[name, "wrong"], WRONG[name][1]
-    assert result["scores"] == expected, result
-    assert result["total"] == sum(expected.values()) < result["possible"] == 8
+def _as_submitted(value) -> dict:
+    """``value`` as the grader reads it from a notebook (what its extraction cell prints)."""
+    if isinstance(value, (bool, np.bool_)):
+        return {"bool": bool(value)}
+    array = np.array(value, dtype=complex)
+    return {"shape": list(array.shape), "re": array.real.ravel().tolist(), "im": array.imag.ravel().tolist()}
+
+
+@pytest.mark.parametrize("name", ["modelling", "stability", "control"])
+def test_neither_the_books_nor_a_neighbours_answers_pass(name):
+    """For 120 students, no question accepts the benchmark's answers (the book's), nor the
+    answers of the student before them in the list (a neighbour's)."""
+    book = key.SETS[name][1](benchmark())
+    answers = [key.SETS[name][1](student_bicycle(s)) for s in IDS]
+    for k, mine in enumerate(answers):
+        for other in (book, answers[k - 1]):
+            for q in key.questions(name):
+                numbers = [v for v in q.values if v.kind != "bool"]
+                verdicts = [grade.judge(v, mine[v.name], _as_submitted(other[v.name])) for v in numbers]
+                assert any(verdicts), (name, IDS[k], q.name)
+
+
+def test_the_grader_judges_values_itself():
+    """judge() against what a submission can hand in: right, off, the wrong shape, not numbers."""
+    v = key.Value("v", "number", (2,), atol=1e-4)
+    assert grade.judge(v, [1.0, 2.0], _as_submitted([1.00005, 2.0])) == ""
+    assert grade.judge(v, [1.0, 2.0], _as_submitted([1.0002, 2.0])) == "v: wrong"
+    assert grade.judge(v, [1.0, 2.0], _as_submitted([1.0])) == "v: shape (1,), expected (2,)"
+    assert grade.judge(v, [1.0, 2.0], {"missing": "not defined"}) == "v: not defined"
+    assert grade.judge(v, [1.0, 2.0], _as_submitted([np.nan, 2.0])) == "v: wrong"
+    roots = key.Value("e", "roots", (2,), atol=1e-6)
+    assert grade.judge(roots, [1 + 2j, 1 - 2j], _as_submitted([1 - 2j, 1 + 2j])) == ""
+    assert grade.judge(key.Value("b", "bool"), True, _as_submitted(1.0)) == "b: wrong"
+    assert grade.judge(key.Value("n", "int"), -1, _as_submitted(-1)) == ""
+
+
+def test_a_bicycle_comes_from_the_id_alone():
+    assert student_bicycle("20260001") == student_bicycle(" 20260001\n")
+    assert student_bicycle("20260001") != student_bicycle("20260002") != benchmark()
+    with pytest.raises(ValueError, match=r"student_id = 'no spaces please': a student ID is 1 to 40"):
+        student_bicycle("no spaces please")
+    with pytest.raises(TypeError, match="student_id = 20260001: write your student ID as a string"):
+        student_bicycle(20260001)
