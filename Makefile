@@ -124,13 +124,15 @@ assignments: $(STAMP)
 
 # Grade a class: every <student id>.ipynb or .zip in SUBMISSIONS, each student's answers computed
 # for their own bicycle (assignments/key.py), offline, no Docker, two at a time by default:
-# _build/grades/<set>.csv. `make key SET=stability STUDENT=20261234` prints one student's answers.
+# _build/grades/<set>.csv (GRADE_ARGS="--form-points 0.5 --timeout 60" passes options on).
+# `make key SET=stability STUDENT=20261234` prints one student's bicycle and answers.
 SET ?=
 SUBMISSIONS ?=
 STUDENT ?=
+GRADE_ARGS ?=
 grade: $(STAMP)
 	@test -n "$(SET)" -a -n "$(SUBMISSIONS)" || { echo "usage: make grade SET=<set> SUBMISSIONS=<folder>"; exit 2; }
-	$(ONE_THREAD) $(BIN)/python -m assignments.grade $(SET) $(SUBMISSIONS)
+	$(ONE_THREAD) $(BIN)/python -m assignments.grade $(SET) $(SUBMISSIONS) $(GRADE_ARGS)
 
 key: $(STAMP)
 	@test -n "$(SET)" -a -n "$(STUDENT)" || { echo "usage: make key SET=<set> STUDENT=<student id>"; exit 2; }

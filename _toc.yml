@@ -56,5 +56,6 @@ parts:
           - file: book/api/javascript
           - file: book/api/thesis
           - file: book/api/notation
+          - file: book/api/coursework
           - file: book/api/exercises
       - file: book/references

@@ -24,9 +24,10 @@ student and earn no points, unless ``--form-points`` gives each question
 that many for an answer of the right form.
 
 It writes ``_build/grades/<set>.csv`` (one row per student: a column per
-autograded question, the autograded total, empty columns for the
-hand-graded questions, and notes), and ``_build/grades/<set>/<id>.json``
-with the details. Nothing is fetched and no container is needed; the
+autograded question, the autograded total, columns for the hand-graded
+questions, and notes), and ``_build/grades/<set>/<id>.json`` with the
+details. The hand-graded columns are empty at first; the points typed into
+them are kept when the class is graded again (a late submission, a fix). Nothing is fetched and no container is needed; the
 submissions' code runs on this machine with the grader's rights, as with
 ``otter run``: grade on a machine (or an account) that holds nothing else.
 
@@ -254,11 +255,23 @@ def columns(set_name: str) -> list[str]:
     return ["student", *auto, f"autograded total (/{possible:g})", *hand, "notes"]
 
 
-def row(set_name: str, result: Result) -> list[str]:
-    """One CSV row: the hand-graded columns are left empty for the instructor."""
+def row(set_name: str, result: Result, hand: dict[str, str] | None = None) -> list[str]:
+    """One CSV row; the hand-graded columns hold ``hand`` (``{column: points}``), else are empty."""
     auto = [f"{result.points.get(q.name, 0.0):g}" for q in key.questions(set_name)]
-    hand = ["" for _ in key.HAND_GRADED[set_name]]
-    return [result.student, *auto, f"{result.total:g}", *hand, " | ".join(result.notes)]
+    hand_columns = [c for c in columns(set_name) if " by hand " in c]
+    marks = [(hand or {}).get(c, "") for c in hand_columns]
+    return [result.student, *auto, f"{result.total:g}", *marks, " | ".join(result.notes)]
+
+
+def hand_marks(table: Path) -> dict[str, dict[str, str]]:
+    """The hand-graded points already typed into an earlier ``table``: ``{student: {column: points}}``."""
+    if not Path(table).is_file():
+        return {}
+    with open(table, newline="", encoding="utf-8") as earlier:
+        return {
+            r["student"]: {c: v for c, v in r.items() if c and " by hand " in c and v}
+            for r in csv.DictReader(earlier)
+        }
 
 
 def grade_class(
@@ -279,10 +292,12 @@ def grade_class(
         results = list(pool.map(grade_submission, [set_name] * n, found, [form_points] * n, [timeout] * n))
     details = Path(out) / set_name
     details.mkdir(parents=True, exist_ok=True)
-    with open(Path(out) / f"{set_name}.csv", "w", newline="", encoding="utf-8") as table:
+    target = Path(out) / f"{set_name}.csv"
+    kept = hand_marks(target)  # grading again keeps the points given by hand
+    with open(target, "w", newline="", encoding="utf-8") as table:
         writer = csv.writer(table)
         writer.writerow(columns(set_name))
-        writer.writerows(row(set_name, r) for r in results)
+        writer.writerows(row(set_name, r, kept.get(r.student)) for r in results)
     for r in results:
         record = {
             "student": r.student,

@@ -36,10 +36,10 @@ __all__ = ["student_bicycle", "SPREAD", "STABLE_RANGE_LIMITS", "MIN_RANGE_WIDTH"
 SPREAD = 0.1
 #: The self-stable range of every student's bicycle lies within these speeds [m/s].
 STABLE_RANGE_LIMITS = (1.0, 12.0)
-#: ... and is at least this wide [m/s] (the benchmark's: 1.73 m/s).
+#: The narrowest self-stable range of a student's bicycle [m/s].
 MIN_RANGE_WIDTH = 0.5
-#: The groups of parameters that change together, by one factor each: a body's whole
-#: inertia tensor scales as one (so it stays physical), its mass and centre on their own.
+#: The groups of parameters that change together, each by one factor (a body's whole
+#: inertia tensor scales as one, so that it stays physical; its mass and centre on their own).
 VARIED: tuple[tuple[str, ...], ...] = (
     ("w",),
     ("c",),
@@ -59,7 +59,7 @@ VARIED: tuple[tuple[str, ...], ...] = (
     ("mF",),
     ("IFxx", "IFyy"),
 )
-#: What a student ID may be: 1 to 40 letters, digits, dots, hyphens or underscores.
+#: The rule of a student ID, 1 to 40 letters, digits, dots, hyphens or underscores.
 STUDENT_ID_RULE = re.compile(r"[A-Za-z0-9._-]{1,40}")
 #: Draws tried before giving up (about one in three is accepted; the test suite tries many IDs).
 _MAX_DRAWS = 100
@@ -88,7 +88,7 @@ def _checked_id(student_id: object) -> str:
     if not isinstance(student_id, str):
         shown = repr(student_id) if len(repr(student_id)) <= 40 else repr(student_id)[:37] + "..."
         raise TypeError(
-            f"student_id = {shown}: write your student ID as a string, e.g. student_id = \"20261234\""
+            f'student_id = {shown}: write your student ID as a string, e.g. student_id = "20261234"'
         )
     cleaned = student_id.strip()
     if not STUDENT_ID_RULE.fullmatch(cleaned):

@@ -169,3 +169,23 @@ def run_command(args: list[str], cwd: Path, env: dict[str, str] | None = None, t
             f"{' '.join(map(str, args))} failed ({done.returncode}):\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}"
         )
     return done.stdout
+
+
+def shown_forms(value: float) -> set[str]:
+    """How a value could be printed (2, 3, 4 or 6 decimals, 3, 4 or 6 significant digits), where that
+    shows 3 significant digits or more: an integer such as 3, or 0.08 for 0.0755, is no giveaway."""
+    forms = {f"{value:.2f}", f"{value:.3f}", f"{value:.4f}", f"{value:.6f}"}
+    if abs(value - round(value)) > 1e-6:
+        forms |= {f"{value:.3g}", f"{value:.4g}", f"{value:.6g}"}
+    return {f for f in forms if "." in f and len(f.replace(".", "").lstrip("0")) >= 3}
+
+
+def revealed(value: np.ndarray, text: str, integers: bool) -> list[str]:
+    """The printed forms of an answer (each part, real and imaginary) that occur in ``text`` as numbers
+    of their own; ``integers``: also a whole-number answer as a bare integer (in a short text)."""
+    found = []
+    for x in np.ravel(value):
+        for part in {abs(float(x.real)), abs(float(x.imag))} - {0.0}:
+            forms = shown_forms(part) | ({f"{part:.0f}"} if integers and part.is_integer() else set())
+            found += [f for f in forms if re.search(rf"(?<![\d.]){re.escape(f)}(?!\d)", text)]
+    return found

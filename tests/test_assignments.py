@@ -239,6 +239,17 @@ def test_every_row_of_the_class(graded_class):
         assert note in row["notes"], (row["student"], row["notes"])
 
 
+def test_grading_again_keeps_the_points_given_by_hand(tmp_path):
+    table = tmp_path / "stability.csv"
+    columns = grade.columns("stability")
+    with open(table, "w", newline="") as f:
+        csv.writer(f).writerows([columns, ["S1", "2", "2", "0", "0", "4", "1.5", "", "old notes"]])
+    kept = grade.hand_marks(table)
+    assert kept == {"S1": {"q5 by hand (/2)": "1.5"}}
+    again = grade.row("stability", grade.Result("S1", {"q1": 2, "q2": 2, "q3": 2, "q4": 2}), kept["S1"])
+    assert again == ["S1", "2", "2", "2", "2", "8", "1.5", "", ""]
+
+
 def test_the_details_and_the_columns(graded_class):
     _, rows, _, out = graded_class
     assert grade.columns("stability") == [
@@ -307,6 +318,25 @@ def test_student_notebook_has_no_solution(assigned, name):
     assert sum("= ..." in cell.source for cell in student.cells) >= len(stored) + 1
     for q in stored:
         assert any(cell.source.strip() == f'grader.check("{q}")' for cell in student.cells)
+
+
+def test_the_student_folders_hold_what_installs_them(assigned):
+    """Each set's student folder: bikelib's wheel, pinned requirements with otter-grader (the
+    notebook starts with `import otter`) and the wheel, and a README with the two commands."""
+    build.handout(list(assigned.values()))
+    for name, set_dir in assigned.items():
+        student = set_dir / "student"
+        (wheel,) = student.glob("bikelib-*.whl")
+        requirements = (student / "requirements.txt").read_text().splitlines()
+        assert requirements[-1] == f"./{wheel.name}"
+        assert all("==" in line for line in requirements[:-1])
+        names = {line.split("==")[0] for line in requirements[:-1]}
+        assert {"otter-grader", "numpy", "scipy", "control", "jupyterlab", "ipykernel"} <= names
+        readme = (student / "README.txt").read_text()
+        assert "pip install -r requirements.txt" in readme and f"jupyter lab {name}.ipynb" in readme
+        with zipfile.ZipFile(wheel) as archive:
+            assert "bikelib/coursework.py" in archive.namelist()
+            assert not [n for n in archive.namelist() if n.startswith(("answers/", "assignments/"))]
 
 
 @pytest.mark.parametrize("name", build.SETS)

@@ -14,7 +14,7 @@ import pytest
 import answers
 from bikelib import benchmark, exercises, stable_speed_range
 from bikelib.exercises import check, encode_answer
-from tests.conftest import ROOT, answer_modules, exercise_labels, student_edition
+from tests.conftest import ROOT, answer_modules, exercise_labels, revealed, shown_forms, student_edition
 
 
 @pytest.fixture
@@ -66,7 +66,7 @@ def test_the_tolerance_holds_to_a_fifth_of_it(demo, sign):
 def test_the_encoded_answer_does_not_hold_the_answer(demo):
     v_weave, table = demo
     text = json.dumps(table)
-    assert not _revealed(np.array(v_weave), text, integers=False)
+    assert not revealed(np.array(v_weave), text, integers=False)
     assert not re.search(r"4\.29", text)
 
 
@@ -174,15 +174,6 @@ def _answers() -> dict[str, np.ndarray]:
     return {label: np.asarray(answers.compute(label)) for label in answers.labels()}
 
 
-def _shown_forms(value: float) -> set[str]:
-    """How a value could be printed (2, 3, 4 or 6 decimals, 3, 4 or 6 significant digits), where that
-    shows 3 significant digits or more: an integer such as 3, or 0.08 for 0.0755, is no giveaway."""
-    forms = {f"{value:.2f}", f"{value:.3f}", f"{value:.4f}", f"{value:.6f}"}
-    if abs(value - round(value)) > 1e-6:
-        forms |= {f"{value:.3g}", f"{value:.4g}", f"{value:.6g}"}
-    return {f for f in forms if "." in f and len(f.replace(".", "").lstrip("0")) >= 3}
-
-
 def _readable_text(module: types.ModuleType) -> str:
     """Docstrings and comments of a module: what `help()` and the source show a student."""
     docs = [inspect.getdoc(module) or ""]
@@ -191,25 +182,14 @@ def _readable_text(module: types.ModuleType) -> str:
     return "\n".join(docs + re.findall(r"#.*", inspect.getsource(module)))
 
 
-def _revealed(value: np.ndarray, text: str, integers: bool) -> list[str]:
-    """The printed forms of an answer (each part, real and imaginary) that occur in ``text`` as numbers
-    of their own; ``integers``: also a whole-number answer as a bare integer (in a short text)."""
-    found = []
-    for x in np.ravel(value):
-        for part in {abs(float(x.real)), abs(float(x.imag))} - {0.0}:
-            forms = _shown_forms(part) | ({f"{part:.0f}"} if integers and part.is_integer() else set())
-            found += [f for f in forms if re.search(rf"(?<![\d.]){re.escape(f)}(?!\d)", text)]
-    return found
-
-
 def test_the_printed_forms_are_what_a_reader_would_recognise():
-    assert {"4.29", "4.292", "4.2924", "4.292383"} <= _shown_forms(4.2923825363)
-    assert "0.0755" in _shown_forms(0.07552) and "0.08" not in _shown_forms(0.07552)
-    assert "5" not in _shown_forms(5.0) and "5.00" in _shown_forms(5.0)
-    assert _revealed(np.array(15.0), "k = 15 here", integers=True) == ["15"]
-    assert _revealed(np.array(15.0), "k = 15 here", integers=False) == []
-    assert _revealed(np.array([8.0, 12.0]), "(8, 12)", integers=True) == ["8", "12"]
-    assert _revealed(np.array(4.2923825), "v = 4.2924 m/s, not 14.29", integers=True) == ["4.2924"]
+    assert {"4.29", "4.292", "4.2924", "4.292383"} <= shown_forms(4.2923825363)
+    assert "0.0755" in shown_forms(0.07552) and "0.08" not in shown_forms(0.07552)
+    assert "5" not in shown_forms(5.0) and "5.00" in shown_forms(5.0)
+    assert revealed(np.array(15.0), "k = 15 here", integers=True) == ["15"]
+    assert revealed(np.array(15.0), "k = 15 here", integers=False) == []
+    assert revealed(np.array([8.0, 12.0]), "(8, 12)", integers=True) == ["8", "12"]
+    assert revealed(np.array(4.2923825), "v = 4.2924 m/s, not 14.29", integers=True) == ["4.2924"]
 
 
 ANSWER_MODULES = answer_modules()
@@ -218,7 +198,7 @@ ANSWER_MODULES = answer_modules()
 def test_every_answer_is_finite_and_its_hint_does_not_give_it_away():
     for label, value in _answers().items():
         assert np.all(np.isfinite(value)), label
-        assert not _revealed(value, answers.REGISTRY[label].hint, integers=True), (
+        assert not revealed(value, answers.REGISTRY[label].hint, integers=True), (
             label,
             answers.REGISTRY[label].hint,
         )
@@ -237,7 +217,7 @@ def test_docstrings_and_comments_do_not_reveal_the_answers(module_name):
     text = _readable_text(importlib.import_module(module_name))
     for label, value in _answers().items():
         if answers.REGISTRY[label].compute.__module__ == module_name:
-            assert not _revealed(value, text, integers=False), label
+            assert not revealed(value, text, integers=False), label
 
 
 @pytest.mark.parametrize("module_name", ANSWER_MODULES)
@@ -256,7 +236,7 @@ def test_no_doctest_of_an_answer_shows_a_number(module_name):
         for out in outputs:
             refusal = re.fullmatch(r"Not yet: .* is off by \.\.\. Hint: \.\.\.", out)
             assert refusal or re.fullmatch(truth_or_shape, out), (label, out)
-            assert refusal or not _revealed(value, out, integers=True), (label, out)
+            assert refusal or not revealed(value, out, integers=True), (label, out)
 
 
 # -- the registry and the book agree ---------------------------------------------------
@@ -304,4 +284,4 @@ def test_the_shipped_answers_are_those_of_the_key():
     for label, value in _answers().items():
         assert shipped[label] == answers.encoded(label, value), f"{label}: run python -m answers"
         assert check(label, value).correct, label
-        assert not _revealed(value, text, integers=False), label
+        assert not revealed(value, text, integers=False), label

@@ -15,10 +15,11 @@ import shutil
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 import yaml
 
-from tests.conftest import ROOT, exercise_labels, jupyterlab_cells, student_edition, toc_notebooks
+from tests.conftest import ROOT, exercise_labels, jupyterlab_cells, revealed, student_edition, toc_notebooks
 
 FIXTURE = ROOT / "tests" / "fixtures" / "student_book"
 se = student_edition()
@@ -271,6 +272,36 @@ def test_student_edition_of_the_book_leaks_no_solution():
     for page in (html_dir / "_sources").rglob("*.ipynb"):
         nb = nbformat.read(page, as_version=4)
         assert not [c for c in nb.cells if "solution" in c.metadata.get("tags", [])], page
+    _no_graded_answer_in(out / "_build")
+
+
+#: Students whose graded answers the student site must not print (the synthetic class's first).
+GRADED_IDS = ("S000", "S001", "S002", "S003", "20261234")
+
+
+def _no_graded_answer_in(site: Path) -> None:
+    """No answer of any graded set, for any of :data:`GRADED_IDS`, is printed anywhere in the
+    student site (pages, sources, notebooks, doctests of the API pages), in any usual printed
+    form; and the search sees the book's own numbers (the benchmark's answers) where they are."""
+    from assignments import key
+    from bikelib import benchmark
+
+    text = "\n".join(
+        se.site_text(p)
+        for p in sorted(site.rglob("*"))
+        if p.is_file() and p.suffix in (".html", ".ipynb", ".txt")
+    )
+    found = {}
+    for name in key.SETS:
+        for student in GRADED_IDS:
+            for variable, value in key.expected(name, student).items():
+                if not isinstance(value, (bool, int)) and revealed(np.asarray(value), text, integers=False):
+                    found[name, student, variable] = revealed(np.asarray(value), text, integers=False)
+    assert found == {}, found
+    book = key.SETS["stability"][1](benchmark())
+    assert revealed(np.asarray(book["v_weave"]), text, integers=False), (
+        "positive control: 4.2924 is in the book"
+    )
 
 
 def test_book_files_leave_out_tools_and_hidden_caches(tmp_path):
