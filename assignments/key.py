@@ -165,14 +165,14 @@ def _nonlinear(p: bikelib.BenchmarkParameters) -> Answers:
     run = nonlinear.simulate(p, 5.0, t, roll=0.05)
     linear = modes.free_response(p, 5.0, [0.05, 0, 0, 0], t)
     speed = nonlinear.forward_speed(p, run.x)
-    fall = nonlinear.simulate(p, 2.0, np.linspace(0, 10, 10001), roll=0.05)
+    start = nonlinear.simulate(p, 2.0, np.linspace(0, 1, 101), roll=0.05)
     return {
         "pitch_deg": float(np.degrees(nonlinear.pitch_angle(p, 0.0, np.radians(30.0)))),
         "roll_5s": float(run.roll[-1]),
         "roll_5s_linear": float(linear[-1, 0]),
         "speed_range": np.array([speed.min(), speed.max()]),
-        "t_fall": float(fall.t[-1]) if fall.fell else float("nan"),
-        "fall_side": int(np.sign(fall.roll[-1])),
+        "roll_1s": float(start.roll[-1]),
+        "steer_1s": float(start.steer[-1]),
     }
 
 
@@ -222,7 +222,7 @@ SETS: dict[str, tuple[tuple[Question, ...], Callable[[bikelib.BenchmarkParameter
             Question("q1", 2, (Value("pitch_deg", rtol=1e-6),)),
             Question("q2", 2, (Value("roll_5s", atol=1e-6), Value("roll_5s_linear", atol=1e-6))),
             Question("q3", 2, (Value("speed_range", _N, (2,), atol=1e-6),)),
-            Question("q4", 2, (Value("t_fall", atol=1.5e-3), Value("fall_side", "int"))),
+            Question("q4", 2, (Value("roll_1s", atol=1e-6), Value("steer_1s", atol=1e-6))),
         ),
         _nonlinear,
     ),

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from assignments import build, grade, key
-from bikelib import benchmark
+from bikelib import benchmark, modes
 from bikelib.coursework import student_bicycle
 
 # otter's dependencies warn about traitlets' old API; not ours to fix
@@ -276,9 +276,7 @@ def graded_sets(assigned, tmp_path_factory):
         if name == "nonlinear":  # the linear model only: no pitch, a constant speed, the linear fall
             linear = (
                 "pitch_deg = 0.0\nroll_5s = roll_5s_linear\nspeed_range = np.array([5.0, 5.0])\n"
-                "_x = modes.free_response(p, 2.0, [0.05, 0, 0, 0], np.linspace(0, 10, 10001))[:, 0]\n"
-                "_k = int(np.argmax(np.abs(_x) >= np.pi / 3))\nt_fall = _k / 1000 - 0.001\n"
-                "fall_side = int(np.sign(_x[_k]))"
+                "roll_1s, steer_1s = modes.free_response(p, 2.0, [0.05, 0, 0, 0], np.linspace(0, 1, 101))[-1, :2]"
             )
             nbformat.write(_overwrite(_solution(assigned, name, "A3"), linear), folder / "A3.ipynb")
         grade.grade_class(name, folder, out, jobs=2)
@@ -371,6 +369,20 @@ def test_the_key_works_for_every_students_bicycle():
             first = next(iter(answers.values()))
             seen[name].add(round(float(np.ravel(first)[0].real), 9))
     assert all(len(values) == len(IDS) for values in seen.values()), "two students share an answer"
+
+
+def test_the_nonlinear_set_can_be_asked_of_every_bicycle():
+    """The nonlinear key for 30 students: every run finishes, the fall has only started at 1 s, and
+    the linear model's answers (no pitch, a constant speed, the linear roll and steer) are wrong."""
+    for student in IDS[::4]:
+        p = student_bicycle(student)
+        answers = key.SETS["nonlinear"][1](p)
+        assert all(np.all(np.isfinite(value)) for value in answers.values()), student
+        linear = np.asarray(modes.free_response(p, 2.0, [0.05, 0, 0, 0], np.linspace(0, 1, 101))[-1, :2])
+        assert np.all(np.abs(linear - [answers["roll_1s"], answers["steer_1s"]]) > 1e-5), student
+        assert (
+            abs(answers["pitch_deg"]) > 1e-3 and answers["speed_range"][1] - answers["speed_range"][0] > 1e-4
+        )
 
 
 def _as_submitted(value) -> dict:

@@ -10,7 +10,9 @@ whose copy changed (``_build/student`` unless ``STUDENT_EDITION_OUT`` says
 otherwise; an unchanged copy is not read, nor executed, again).
 """
 
+import html
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -19,7 +21,7 @@ import numpy as np
 import pytest
 import yaml
 
-from tests.conftest import ROOT, exercise_labels, jupyterlab_cells, revealed, student_edition, toc_notebooks
+from tests.conftest import ROOT, exercise_labels, jupyterlab_cells, student_edition, toc_notebooks
 
 FIXTURE = ROOT / "tests" / "fixtures" / "student_book"
 se = student_edition()
@@ -286,22 +288,36 @@ def _no_graded_answer_in(site: Path) -> None:
     from assignments import key
     from bikelib import benchmark
 
-    text = "\n".join(
-        se.site_text(p)
-        for p in sorted(site.rglob("*"))
-        if p.is_file() and p.suffix in (".html", ".ipynb", ".txt")
-    )
+    pages = [p for p in sorted(site.rglob("*")) if p.is_file() and p.suffix in (".html", ".ipynb", ".txt")]
+    # the text as a reader sees it (tags removed, entities decoded), with its decimal points
+    text = "\n".join(html.unescape(re.sub(r"<[^>]+>", " ", p.read_text(errors="replace"))) for p in pages)
     found = {}
     for name in key.SETS:
         for student in GRADED_IDS:
             for variable, value in key.expected(name, student).items():
-                if not isinstance(value, (bool, int)) and revealed(np.asarray(value), text, integers=False):
-                    found[name, student, variable] = revealed(np.asarray(value), text, integers=False)
+                if isinstance(value, (bool, int)):
+                    continue
+                hits = [
+                    f for f in _precise_forms(value) if re.search(rf"(?<![\d.]){re.escape(f)}(?!\d)", text)
+                ]
+                if hits:
+                    found[name, student, variable] = hits
     assert found == {}, found
     book = key.SETS["stability"][1](benchmark())
-    assert revealed(np.asarray(book["v_weave"]), text, integers=False), (
-        "positive control: 4.2924 is in the book"
-    )
+    shown = [f for f in _precise_forms(book["v_weave"]) if f in text]
+    assert "4.2924" in shown, "positive control: the book prints its own weave speed, 4.2924 m/s"
+
+
+def _precise_forms(value) -> set[str]:
+    """How the numbers of an answer could be printed with 5 significant digits or more (fewer
+    would not pass the grader's tolerances, and 3.5 MB of text holds most 3-digit numbers)."""
+    forms = set()
+    for x in np.ravel(np.asarray(value)):
+        for part in {abs(float(x.real)), abs(float(x.imag))} - {0.0}:
+            for f in (*(f"{part:.{n}g}" for n in (5, 6, 7, 8)), *(f"{part:.{n}f}" for n in (4, 5, 6))):
+                if "e" not in f and len(f.replace(".", "").lstrip("0")) >= 5:
+                    forms.add(f)
+    return forms
 
 
 def test_book_files_leave_out_tools_and_hidden_caches(tmp_path):
