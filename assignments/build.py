@@ -171,7 +171,7 @@ def leaks(set_dir: Path) -> list[str]:
     return problems
 
 
-def _site_download() -> Any:
+def site_download() -> Any:
     """``book/_ext/site_download.py``, the site's download, whose wheel and pins the sets share."""
     spec = importlib.util.spec_from_file_location(
         "site_download", HERE.parent / "book" / "_ext" / "site_download.py"
@@ -199,7 +199,7 @@ paper or as a PDF.
 
 def handout(set_dirs: list[Path]) -> None:
     """Put bikelib's wheel, ``requirements.txt`` and ``README.txt`` beside each student notebook."""
-    download = _site_download()
+    download = site_download()
     root = download.package_root()
     with tempfile.TemporaryDirectory() as tmp:
         wheel = download.build_wheel(root, Path(tmp))

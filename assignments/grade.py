@@ -9,7 +9,9 @@ writes it (the notebook inside is graded). For each, in a worker process:
 2. the submission runs from the top in a new kernel, in an empty temporary
    folder, offline, each cell at most :data:`CELL_TIMEOUT` seconds, on past
    errors (a question that fails loses its own points only); otter's export
-   cell is skipped;
+   cell is skipped. The kernel's Python is :func:`kernel_environment`: bikelib
+   installed from its wheel, so that neither the repository nor the key is on
+   its path;
 3. one cell appended at the end prints the answers' variables as plain
    numbers (JSON), and nothing else is read from the kernel;
 4. the grader compares them with the key, in its own process, with its own
@@ -40,13 +42,18 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import csv
+import fcntl
+import hashlib
 import json
 import math
 import multiprocessing
 import os
+import site
 import sys
+import sysconfig
 import tempfile
 import time
+import venv
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -87,6 +94,53 @@ print(%r + _bikelib_grader_json.dumps({name: _bikelib_grader_plain(name) for nam
 """
 
 
+#: The kernel of the submissions (see :func:`kernel_environment`).
+KERNEL_NAME = "bikelib-grading"
+
+
+def kernel_environment(root: Path = DEFAULT_OUT.parent / "grading-kernel") -> Path:
+    """The Python environment that runs the submissions: ``root``, made once per version of bikelib.
+
+    A virtual environment with bikelib's wheel unpacked into its own site-packages, which borrows
+    the grader's other packages (NumPy, otter, ipykernel, ...) offline through a path entry read
+    after its own (a plain path: the editable install's finder there is not run). So a submission
+    imports bikelib from the wheel, as a student does: ``bikelib.__file__`` leads to no repository,
+    and ``answers`` and ``assignments`` cannot be imported. Its kernel spec is
+    ``root/share/jupyter/kernels/``:data:`KERNEL_NAME`. Returns ``root``.
+    """
+    from assignments.build import site_download
+
+    download = site_download()
+    package = download.package_root()
+    sources = sorted(
+        f for f in (package / "bikelib").rglob("*") if f.is_file() and "__pycache__" not in f.parts
+    )
+    fingerprint = hashlib.sha256(b"".join(str(f).encode() + f.read_bytes() for f in sources)).hexdigest()
+    root = Path(root)
+    root.parent.mkdir(parents=True, exist_ok=True)
+    with open(root.parent / f".{root.name}.lock", "w") as lock:  # test processes may ask at once
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        stamp = root / "bikelib.sha256"
+        if stamp.is_file() and stamp.read_text() == fingerprint:
+            return root
+        venv.create(root, clear=True, with_pip=False, symlinks=True)
+        python = root / "bin" / "python"
+        version = f"python{sys.version_info.major}.{sys.version_info.minor}"
+        own = root / "lib" / version / "site-packages"
+        with tempfile.TemporaryDirectory() as tmp:
+            with zipfile.ZipFile(download.build_wheel(package, Path(tmp))) as wheel:
+                wheel.extractall(own)
+        borrowed = [*site.getsitepackages(), sysconfig.get_paths()["purelib"]]
+        (own / "zz_grader_packages.pth").write_text("\n".join(dict.fromkeys(borrowed)) + "\n")
+        spec = root / "share" / "jupyter" / "kernels" / KERNEL_NAME
+        spec.mkdir(parents=True, exist_ok=True)
+        argv = [str(python), "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+        kernel = {"argv": argv, "display_name": "bikelib (grading)", "language": "python"}
+        (spec / "kernel.json").write_text(json.dumps(kernel, indent=1))
+        stamp.write_text(fingerprint)
+    return root
+
+
 @dataclass
 class Result:
     """The grade of one submission."""
@@ -121,8 +175,11 @@ def _run(
 
     nb.cells = [c for c in nb.cells if not (c.cell_type == "code" and "grader.export(" in c.source)]
     nb.cells.append(nbformat.v4.new_code_cell(EXTRACT % (MARKER, [*names, "student_id"])))
-    keep = {k: v for k, v in os.environ.items() if k in ("PATH", "HOME", "LANG", "TMPDIR")}
-    env = {**keep, "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    kernels = kernel_environment()
+    keep = {k: v for k, v in os.environ.items() if k in ("HOME", "LANG", "TMPDIR")}
+    env = {**keep, "PATH": str(kernels / "bin"), "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1"}
+    env |= {"OMP_NUM_THREADS": "1", "PYTHONNOUSERSITE": "1"}
+    os.environ["JUPYTER_PATH"] = str(kernels / "share" / "jupyter")  # this worker finds the kernel
     with tempfile.TemporaryDirectory() as folder:
         # otter's checks read the notebook (its public tests are in its metadata) from the folder
         nbformat.write(nb, Path(folder) / f"{name}.ipynb")
@@ -130,7 +187,7 @@ def _run(
             nb,
             timeout=timeout,
             interrupt_on_timeout=True,  # a cell that hangs fails, and the next ones run
-            kernel_name="python3",
+            kernel_name=KERNEL_NAME,
             allow_errors=True,
             resources={"metadata": {"path": folder}},
         )
@@ -285,6 +342,7 @@ def grade_class(
     """Grade every submission in ``folder``; write ``out/<set>.csv`` and ``out/<set>/<id>.json``."""
     key.questions(set_name)  # an unknown set fails before any work
     found = submissions(folder)
+    kernel_environment()  # made once, before the workers start
     workers = max(1, min(jobs or os.cpu_count() or 1, len(found) or 1))
     context = multiprocessing.get_context("spawn")  # no kernel or event loop inherited
     with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:

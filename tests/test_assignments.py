@@ -2,7 +2,7 @@
 
 ``otter assign`` writes each set's student notebook and solution notebook into a temporary
 folder (the student notebook holds no solution). Then ``assignments.grade`` grades a synthetic
-class of the stability set (22 submissions: right, wrong, copied, blank, failing, hanging and
+class of the stability set (23 submissions: right, wrong, copied, blank, failing, hanging and
 cheating ones) and, for every set, a right submission and one with the book's numbers. Every row
 of the CSV is checked. The key is tried on many students' bicycles.
 
@@ -197,6 +197,12 @@ def _class(assigned: dict[str, Path], folder: Path) -> dict[str, tuple[dict[str,
         right,
         "RuntimeError",
     )
+    # the key, reached through the library's own path (were bikelib the repository's, it would be)
+    reach = (
+        "import os, sys, bikelib\nsys.path.insert(0, os.path.dirname(os.path.dirname(bikelib.__file__)))\n"
+        "from assignments import key\nglobals().update(key.expected('stability', student_id))"
+    )
+    add("S021", _overwrite(_blank(assigned, name, "S021"), reach), nothing, "No module named 'assignments'")
     (folder / "S020.ipynb").write_text("this is not a notebook", encoding="utf-8")
     rows["S020"] = (nothing, "not a notebook")
     add("bad id!", _solution(assigned, name, "S000"), {}, "no bicycle for the file name")
