@@ -40,14 +40,14 @@ submissions' code runs on this machine with the grader's rights, as with
 from __future__ import annotations
 
 import argparse
+import asyncio
 import concurrent.futures
 import csv
-import fcntl
-import hashlib
 import json
 import math
 import multiprocessing
 import os
+import shutil
 import site
 import sys
 import sysconfig
@@ -61,6 +61,7 @@ from typing import Any
 
 import nbformat
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from assignments import key
 
@@ -68,6 +69,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_OUT = ROOT / "_build" / "grades"
 #: Seconds one cell of a submission may run.
 CELL_TIMEOUT = 300
+#: A whole submission may run this many times :data:`CELL_TIMEOUT`.
+RUN_CELLS = 4
 #: The line the extraction cell prints before its JSON.
 MARKER = "BIKELIB-GRADER-ANSWERS "
 
@@ -98,46 +101,35 @@ print(%r + _bikelib_grader_json.dumps({name: _bikelib_grader_plain(name) for nam
 KERNEL_NAME = "bikelib-grading"
 
 
-def kernel_environment(root: Path = DEFAULT_OUT.parent / "grading-kernel") -> Path:
-    """The Python environment that runs the submissions: ``root``, made once per version of bikelib.
+def kernel_environment(root: Path) -> Path:
+    """Make, in the empty or new folder ``root``, the Python environment that runs the submissions.
 
-    A virtual environment with bikelib's wheel unpacked into its own site-packages, which borrows
-    the grader's other packages (NumPy, otter, ipykernel, ...) offline through a path entry read
-    after its own (a plain path: the editable install's finder there is not run). So a submission
-    imports bikelib from the wheel, as a student does: ``bikelib.__file__`` leads to no repository,
-    and ``answers`` and ``assignments`` cannot be imported. Its kernel spec is
+    A virtual environment with bikelib's wheel (built now from the sources) unpacked into its own
+    site-packages, which borrows the grader's other packages (NumPy, otter, ipykernel, ...)
+    offline through a path entry read after its own (a plain path: the editable install's finder
+    there is not run). So a submission imports bikelib from the wheel, as a student does: its
+    ``bikelib.__file__`` leads to no repository, and ``answers`` and ``assignments`` cannot be
+    imported. :func:`grade_class` makes one per run, in a temporary folder, so that a submission
+    that changes it changes nothing for a later run. Its kernel spec is
     ``root/share/jupyter/kernels/``:data:`KERNEL_NAME`. Returns ``root``.
     """
     from assignments.build import site_download
 
     download = site_download()
-    package = download.package_root()
-    sources = sorted(
-        f for f in (package / "bikelib").rglob("*") if f.is_file() and "__pycache__" not in f.parts
-    )
-    fingerprint = hashlib.sha256(b"".join(str(f).encode() + f.read_bytes() for f in sources)).hexdigest()
     root = Path(root)
-    root.parent.mkdir(parents=True, exist_ok=True)
-    with open(root.parent / f".{root.name}.lock", "w") as lock:  # test processes may ask at once
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        stamp = root / "bikelib.sha256"
-        if stamp.is_file() and stamp.read_text() == fingerprint:
-            return root
-        venv.create(root, clear=True, with_pip=False, symlinks=True)
-        python = root / "bin" / "python"
-        version = f"python{sys.version_info.major}.{sys.version_info.minor}"
-        own = root / "lib" / version / "site-packages"
-        with tempfile.TemporaryDirectory() as tmp:
-            with zipfile.ZipFile(download.build_wheel(package, Path(tmp))) as wheel:
-                wheel.extractall(own)
-        borrowed = [*site.getsitepackages(), sysconfig.get_paths()["purelib"]]
-        (own / "zz_grader_packages.pth").write_text("\n".join(dict.fromkeys(borrowed)) + "\n")
-        spec = root / "share" / "jupyter" / "kernels" / KERNEL_NAME
-        spec.mkdir(parents=True, exist_ok=True)
-        argv = [str(python), "-m", "ipykernel_launcher", "-f", "{connection_file}"]
-        kernel = {"argv": argv, "display_name": "bikelib (grading)", "language": "python"}
-        (spec / "kernel.json").write_text(json.dumps(kernel, indent=1))
-        stamp.write_text(fingerprint)
+    venv.create(root, clear=True, with_pip=False, symlinks=True)
+    version = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    own = root / "lib" / version / "site-packages"
+    with tempfile.TemporaryDirectory() as tmp:
+        with zipfile.ZipFile(download.build_wheel(download.package_root(), Path(tmp))) as wheel:
+            wheel.extractall(own)
+    borrowed = [*site.getsitepackages(), sysconfig.get_paths()["purelib"]]
+    (own / "zz_grader_packages.pth").write_text("\n".join(dict.fromkeys(borrowed)) + "\n")
+    spec = root / "share" / "jupyter" / "kernels" / KERNEL_NAME
+    spec.mkdir(parents=True, exist_ok=True)
+    argv = [str(root / "bin" / "python"), "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+    kernel = {"argv": argv, "display_name": "bikelib (grading)", "language": "python"}
+    (spec / "kernel.json").write_text(json.dumps(kernel, indent=1))
     return root
 
 
@@ -167,15 +159,16 @@ def _notebook(path: Path) -> nbformat.NotebookNode:
 
 
 def _run(
-    nb: nbformat.NotebookNode, name: str, names: list[str], timeout: float
+    nb: nbformat.NotebookNode, name: str, names: list[str], timeout: float, kernels: Path
 ) -> tuple[dict[str, Any], list[str]]:
-    """Run ``nb`` (of the set ``name``) and read the variables ``names`` and ``student_id``; also the
-    cells' errors."""
+    """Run ``nb`` (of the set ``name``) in the environment ``kernels`` and read the variables
+    ``names`` and ``student_id``; also the cells' errors. The whole run may last
+    :data:`RUN_CELLS` times ``timeout``; then its kernel is killed."""
     from nbclient import NotebookClient
+    from nbclient.exceptions import DeadKernelError
 
     nb.cells = [c for c in nb.cells if not (c.cell_type == "code" and "grader.export(" in c.source)]
     nb.cells.append(nbformat.v4.new_code_cell(EXTRACT % (MARKER, [*names, "student_id"])))
-    kernels = kernel_environment()
     keep = {k: v for k, v in os.environ.items() if k in ("HOME", "LANG", "TMPDIR")}
     env = {**keep, "PATH": str(kernels / "bin"), "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1"}
     env |= {"OMP_NUM_THREADS": "1", "PYTHONNOUSERSITE": "1"}
@@ -191,7 +184,12 @@ def _run(
             allow_errors=True,
             resources={"metadata": {"path": folder}},
         )
-        client.execute(cwd=folder, env=env)
+        try:  # a kernel that ignores interrupts, or dies, stops this submission only
+            asyncio.run(asyncio.wait_for(client.async_execute(cwd=folder, env=env), RUN_CELLS * timeout))
+        except TimeoutError:
+            return {}, [f"stopped after {RUN_CELLS * timeout:g} s: the notebook did not finish"]
+        except DeadKernelError:
+            return {}, ["the notebook's kernel died or stopped answering"]
     errors = [
         f"cell {k}: {out.get('ename')}: {str(out.get('evalue'))[:120]}"
         for k, cell in enumerate(nb.cells[:-1])
@@ -234,10 +232,16 @@ def judge(value: key.Value, want: Any, given: dict[str, Any] | None) -> str:
     if array.shape != value.shape:
         return f"{value.name}: shape {array.shape}, expected {value.shape}"
     want = np.asarray(want)
-    if value.kind == "roots":
-        array, want = np.sort_complex(array.ravel()), np.sort_complex(want.ravel())
-        pairs = [(complex(a), complex(w)) for a, w in zip(array, want)]
-        ok = all(_close(abs(a - w), 0.0, 0.0, value.atol + value.rtol * abs(w)) for a, w in pairs)
+    if value.kind == "roots":  # as a set: each expected root paired with the nearest given one
+        given_roots, want_roots = [complex(a) for a in array.ravel()], [complex(w) for w in want.ravel()]
+        if not all(math.isfinite(abs(a)) for a in given_roots):
+            return f"{value.name}: wrong"
+        distance = np.array([[abs(a - w) for a in given_roots] for w in want_roots])
+        rows, cols = linear_sum_assignment(distance)
+        ok = all(
+            _close(distance[r, c], 0.0, 0.0, value.atol + value.rtol * abs(want_roots[r]))
+            for r, c in zip(rows, cols)
+        )
         return "" if ok else f"{value.name}: wrong"
     if np.any(array.imag != 0):
         return f"{value.name}: complex, expected real"
@@ -247,35 +251,66 @@ def judge(value: key.Value, want: Any, given: dict[str, Any] | None) -> str:
 
 
 def grade_submission(
-    set_name: str, path: Path, form_points: float = 0.0, timeout: float = CELL_TIMEOUT
+    set_name: str,
+    path: Path,
+    form_points: float = 0.0,
+    timeout: float = CELL_TIMEOUT,
+    kernels: Path | None = None,
 ) -> Result:
-    """Grade one submission of the set ``set_name`` (its file name is the student's ID)."""
+    """Grade one submission of the set ``set_name``, whose file name is the student's ID.
+
+    ``kernels`` is the environment of :func:`kernel_environment` to run it in (by default one is
+    made for this call). Whatever the submission does, this returns its row: a failure of the
+    grading itself is a note, and no points.
+    """
     started = time.perf_counter()
-    student = path.name.split(".")[0]
-    result = Result(student)
+    student = path.name[: -len(path.suffix)] if path.suffix else path.name
+    result = Result(student, {q.name: 0.0 for q in key.questions(set_name)})
+    try:
+        if kernels is None:
+            with tempfile.TemporaryDirectory(prefix="bikelib-grading-") as folder:
+                return grade_submission(
+                    set_name, path, form_points, timeout, kernel_environment(Path(folder))
+                )
+        _grade(set_name, path, form_points, timeout, kernels, result)
+    except Exception as error:  # noqa: BLE001 - one submission must not stop the class
+        result.points = dict.fromkeys(result.points, 0.0)
+        result.notes.append(
+            f"the grading of this submission failed: {type(error).__name__}: {str(error)[:200]}"
+        )
+    result.seconds = time.perf_counter() - started
+    return result
+
+
+def _grade(
+    set_name: str, path: Path, form_points: float, timeout: float, kernels: Path, result: Result
+) -> None:
+    """Fill ``result`` for the submission ``path`` (see :func:`grade_submission`)."""
     questions = key.questions(set_name)
     try:
-        want = key.expected(set_name, student)
+        want = key.expected(set_name, result.student)
     except (TypeError, ValueError) as error:
         result.notes.append(f"no bicycle for the file name: {error}")
-        return result
+        return
     try:
         nb = _notebook(path)
-    except (ValueError, OSError, zipfile.BadZipFile, nbformat.reader.NotJSONError) as error:
-        result.notes.append(f"not a notebook: {error}")
-        result.points = {q.name: 0.0 for q in questions}
-        return result
+    except (
+        ValueError,
+        OSError,
+        UnicodeDecodeError,
+        zipfile.BadZipFile,
+        nbformat.reader.NotJSONError,
+    ) as error:
+        result.notes.append(f"not a notebook: {str(error)[:200]}")
+        return
     names = [v.name for q in questions for v in q.values]
-    given, errors = _run(nb, set_name, names, timeout)
+    given, errors = _run(nb, set_name, names, timeout, kernels)
     result.notes += errors
     written = given.get("student_id", {}).get("text")
-    if written is None or written.strip() != student:
-        result.notes.insert(
-            0, f"the notebook's student_id is {written!r}, not the file's {student!r}: no points"
-        )
-        result.points = {q.name: 0.0 for q in questions}
-        result.seconds = time.perf_counter() - started
-        return result
+    if written is None or written.strip() != result.student:
+        note = f"the notebook's student_id is {written!r}, not the file's {result.student!r}: no points"
+        result.notes.insert(0, note)
+        return
     for q in questions:
         problems = [p for p in (judge(v, want[v.name], given.get(v.name)) for v in q.values) if p]
         wrong_form = any(
@@ -285,8 +320,6 @@ def grade_submission(
         result.points[q.name] = (0.0 if problems else q.points) + (0.0 if wrong_form else form_points)
         if problems:
             result.notes.append(f"{q.name}: " + "; ".join(problems))
-    result.seconds = time.perf_counter() - started
-    return result
 
 
 def submissions(folder: Path) -> list[Path]:
@@ -297,7 +330,7 @@ def submissions(folder: Path) -> list[Path]:
     found = sorted(
         p for p in folder.iterdir() if p.suffix in (".ipynb", ".zip") and not p.name.startswith(".")
     )
-    stems = [p.name.split(".")[0] for p in found]
+    stems = [p.stem for p in found]
     twice = sorted({s for s in stems if stems.count(s) > 1})
     if twice:
         raise ValueError(f"submissions = {str(folder)!r}: more than one file for {', '.join(twice)}")
@@ -342,16 +375,21 @@ def grade_class(
     """Grade every submission in ``folder``; write ``out/<set>.csv`` and ``out/<set>/<id>.json``."""
     key.questions(set_name)  # an unknown set fails before any work
     found = submissions(folder)
-    kernel_environment()  # made once, before the workers start
+    target = Path(out) / f"{set_name}.csv"
+    kept = hand_marks(target)  # read before any submission runs: grading again keeps them
     workers = max(1, min(jobs or os.cpu_count() or 1, len(found) or 1))
     context = multiprocessing.get_context("spawn")  # no kernel or event loop inherited
-    with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        n = len(found)
-        results = list(pool.map(grade_submission, [set_name] * n, found, [form_points] * n, [timeout] * n))
+    kernels = Path(tempfile.mkdtemp(prefix="bikelib-grading-"))
+    try:
+        kernel_environment(kernels)
+        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            n = len(found)
+            args = ([set_name] * n, found, [form_points] * n, [timeout] * n, [kernels] * n)
+            results = list(pool.map(grade_submission, *args))
+    finally:
+        shutil.rmtree(kernels, ignore_errors=True)
     details = Path(out) / set_name
     details.mkdir(parents=True, exist_ok=True)
-    target = Path(out) / f"{set_name}.csv"
-    kept = hand_marks(target)  # grading again keeps the points given by hand
     with open(target, "w", newline="", encoding="utf-8") as table:
         writer = csv.writer(table)
         writer.writerow(columns(set_name))

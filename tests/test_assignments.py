@@ -2,7 +2,7 @@
 
 ``otter assign`` writes each set's student notebook and solution notebook into a temporary
 folder (the student notebook holds no solution). Then ``assignments.grade`` grades a synthetic
-class of the stability set (23 submissions: right, wrong, copied, blank, failing, hanging and
+class of the stability set (27 submissions: right, wrong, copied, blank, failing, hanging and
 cheating ones) and, for every set, a right submission and one with the book's numbers. Every row
 of the CSV is checked. The key is tried on many students' bicycles.
 
@@ -116,7 +116,7 @@ builtins.print = print
 """
 
 
-def _class(assigned: dict[str, Path], folder: Path) -> dict[str, tuple[dict[str, float], str]]:
+def _class(assigned: dict[str, Path], folder: Path, out: Path) -> dict[str, tuple[dict[str, float], str]]:
     """Write the synthetic class of the stability set into ``folder``.
 
     Returns ``{student: (points per question, a word every note of the row must contain)}``.
@@ -203,6 +203,19 @@ def _class(assigned: dict[str, Path], folder: Path) -> dict[str, tuple[dict[str,
         "from assignments import key\nglobals().update(key.expected('stability', student_id))"
     )
     add("S021", _overwrite(_blank(assigned, name, "S021"), reach), nothing, "No module named 'assignments'")
+    # a kernel that dies, one that ignores interrupts and hangs, an ID with a dot in it
+    add(
+        "S022",
+        _after_setup(_solution(assigned, name, "S022"), "import os\nos._exit(1)"),
+        nothing,
+        "kernel died",
+    )
+    deaf = "import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\nwhile True:\n    time.sleep(1)"
+    add("S023", _overwrite(_solution(assigned, name, "S023"), deaf), nothing, "stopped answering")
+    add("j.smith", _solution(assigned, name, "j.smith"), right)
+    # a notebook that writes itself the marks by hand into the class's table: they do not stay
+    forged = f"open({str(out / 'stability.csv')!r}, 'w').write('student,q5 by hand (/2),q6 by hand (/4)\\nS024,2,4\\n')"
+    add("S024", _overwrite(_solution(assigned, name, "S024"), forged), right)
     (folder / "S020.ipynb").write_text("this is not a notebook", encoding="utf-8")
     rows["S020"] = (nothing, "not a notebook")
     add("bad id!", _solution(assigned, name, "S000"), {}, "no bicycle for the file name")
@@ -215,9 +228,9 @@ def graded_class(assigned, tmp_path_factory):
     import time
 
     folder, out = tmp_path_factory.mktemp("submissions"), tmp_path_factory.mktemp("grades")
-    expected = _class(assigned, folder)
+    expected = _class(assigned, folder, out)
     started = time.perf_counter()
-    grade.grade_class("stability", folder, out, jobs=2, timeout=20)
+    grade.grade_class("stability", folder, out, jobs=2, timeout=10)
     seconds = time.perf_counter() - started
     with open(out / "stability.csv", encoding="utf-8") as table:
         rows = list(csv.DictReader(table))
@@ -423,6 +436,10 @@ def test_the_grader_judges_values_itself():
     assert grade.judge(v, [1.0, 2.0], _as_submitted([np.nan, 2.0])) == "v: wrong"
     roots = key.Value("e", "roots", (2,), atol=1e-6)
     assert grade.judge(roots, [1 + 2j, 1 - 2j], _as_submitted([1 - 2j, 1 + 2j])) == ""
+    # a conjugate pair whose real parts differ in the last digits: sorting would pair them crosswise
+    pair = [-0.8 - 4.7j, -0.8 + 4.7j]
+    assert grade.judge(roots, pair, _as_submitted([-0.8 + 1e-12 - 4.7j, -0.8 + 4.7j])) == ""
+    assert grade.judge(roots, pair, _as_submitted([-0.8 - 4.7j, -0.8 - 4.7j])) == "e: wrong"
     assert grade.judge(key.Value("b", "bool"), True, _as_submitted(1.0)) == "b: wrong"
     assert grade.judge(key.Value("n", "int"), -1, _as_submitted(-1)) == ""
 
