@@ -41,6 +41,7 @@ parts:
         sections:
           - file: book/api/parameters
           - file: book/api/validation
+          - file: book/api/errors
           - file: book/api/io
           - file: book/api/model
           - file: book/api/stable_speeds

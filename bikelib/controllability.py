@@ -24,6 +24,7 @@ from numpy.polynomial import chebyshev as Ch
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from .errors import ArgumentError, ArgumentTypeError
 from .model import (
     INPUT_NAMES,
     STATE_NAMES,
@@ -60,15 +61,15 @@ def _names(signals: str | Sequence[str], known: Sequence[str], what: str) -> lis
     elif isinstance(signals, Iterable):
         names = list(signals)
     else:
-        raise TypeError(
+        raise ArgumentTypeError(
             f"{what} = {signals!r}: must be a name or a list of names (of {', '.join(known)}), "
             f"not {type(signals).__name__}"
         )
     if not names:
-        raise ValueError(f"{what} = {signals!r}: name at least one of {', '.join(known)}")
+        raise ArgumentError(f"{what} = {signals!r}: name at least one of {', '.join(known)}")
     for name in names:
         if not isinstance(name, str) or name not in known:
-            raise ValueError(f"{what} = {name!r}: not one of {', '.join(known)}")
+            raise ArgumentError(f"{what} = {name!r}: not one of {', '.join(known)}")
     return names
 
 
@@ -133,7 +134,7 @@ def output_matrix(sensors: str | Sequence[str] = "delta", n_states: int = 4) -> 
     >>> output_matrix("roll")
     Traceback (most recent call last):
     ...
-    ValueError: sensors = 'roll': not one of phi, delta, phi_dot, delta_dot
+    bikelib.errors.ArgumentError: sensors = 'roll': not one of phi, delta, phi_dot, delta_dot
     """
     rows = [SENSORS[name] for name in _names(sensors, STATE_NAMES, "sensors")]
     return np.eye(n_states)[rows]
@@ -500,7 +501,7 @@ def steer_uncontrollable_speeds(p: BenchmarkParameters) -> tuple[np.ndarray, np.
     """
     M, C1, K0, K2 = canonical_matrices(p)
     if M[0, 0] * K0[0, 0] >= 0:
-        raise ValueError(
+        raise ArgumentError(
             f"K0[phi, phi] = {K0[0, 0]!r}: the centre of mass must lie above the ground "
             "(K0[phi, phi] < 0) for the roll row to vanish at a real s"
         )
@@ -593,7 +594,7 @@ def roll_zero_speed(p: BenchmarkParameters) -> float:
     """
     M, C1, K0, K2 = canonical_matrices(p)
     if not (M[0, 1] > 0 and C1[0, 1] > 0 and K0[0, 1] < 0 and K2[0, 1] > 0):
-        raise ValueError(
+        raise ArgumentError(
             "M[phi, delta], C1[phi, delta], K0[phi, delta], K2[phi, delta] = "
             f"{M[0, 1]!r}, {C1[0, 1]!r}, {K0[0, 1]!r}, {K2[0, 1]!r}: need signs +, +, -, + "
             "(as for the benchmark) for a single zero-crossing speed"

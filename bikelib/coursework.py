@@ -26,6 +26,7 @@ from __future__ import annotations
 import hashlib
 import re
 
+from .errors import ArgumentError, ArgumentTypeError
 from .modes import characteristic_speeds
 from .parameters import BenchmarkParameters, benchmark, check_physical
 from .stable_speeds import stable_speed_range
@@ -87,13 +88,13 @@ def _usable(p: BenchmarkParameters) -> bool:
 def _checked_id(student_id: object) -> str:
     if not isinstance(student_id, str):
         shown = repr(student_id) if len(repr(student_id)) <= 40 else repr(student_id)[:37] + "..."
-        raise TypeError(
+        raise ArgumentTypeError(
             f'student_id = {shown}: write your student ID as a string, e.g. student_id = "20261234"'
         )
     cleaned = student_id.strip()
     if not STUDENT_ID_RULE.fullmatch(cleaned):
         shown = repr(student_id) if len(repr(student_id)) <= 40 else repr(student_id)[:37] + "..."
-        raise ValueError(
+        raise ArgumentError(
             f"student_id = {shown}: a student ID is 1 to 40 letters, digits, '.', '-' or '_' "
             "(write yours, as the course list gives it)"
         )
@@ -134,7 +135,7 @@ def student_bicycle(student_id: str) -> BenchmarkParameters:
     >>> student_bicycle(...)
     Traceback (most recent call last):
     ...
-    TypeError: student_id = Ellipsis: write your student ID as a string, e.g. student_id = "20261234"
+    bikelib.errors.ArgumentTypeError: student_id = Ellipsis: write your student ID as a string, e.g. student_id = "20261234"
     """
     cleaned = _checked_id(student_id)
     base = benchmark()

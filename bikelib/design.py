@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .controllability import input_matrix
+from .errors import ArgumentError
 from .model import sorted_eigenvalues, state_matrices
 from .parameters import BenchmarkParameters
 from .validation import as_real_array, as_speeds
@@ -74,7 +75,7 @@ def bryson_weights(*maxima: float) -> np.ndarray:
     """
     m = np.asarray(maxima, dtype=float)
     if m.ndim != 1 or m.size == 0 or np.any(~(m > 0)):
-        raise ValueError(f"maxima = {maxima!r}: need one or more positive values (inf allowed)")
+        raise ArgumentError(f"maxima = {maxima!r}: need one or more positive values (inf allowed)")
     return np.diag(1.0 / m**2)
 
 
@@ -93,15 +94,15 @@ def _weight(X: ArrayLike, name: str, n: int, what: str, definite: bool) -> np.nd
         f"({n}, {n}) matrix, one row and column per {what}"
     )
     if X.ndim < 2 or X.shape[-2:] != (n, n):
-        raise ValueError(f"{name} has shape {X.shape}: {rule}")
+        raise ArgumentError(f"{name} has shape {X.shape}: {rule}")
     if not np.all(np.isfinite(X)):
-        raise ValueError(f"{name} = {X.tolist()!r}: not finite; {rule}")
+        raise ArgumentError(f"{name} = {X.tolist()!r}: not finite; {rule}")
     scale = np.max(np.abs(X), axis=(-2, -1), keepdims=True)
     asym = np.abs(X - np.swapaxes(X, -1, -2)) > 1e-12 * scale
     if np.any(asym):
         *where, i, j = _first(asym)
         at = tuple(where)
-        raise ValueError(
+        raise ArgumentError(
             f"{name} = {X[at].tolist()!r}: not symmetric ({name}[{i}, {j}] = {X[at][i, j]:.6g} but "
             f"{name}[{j}, {i}] = {X[at][j, i]:.6g}); {rule}"
         )
@@ -111,7 +112,7 @@ def _weight(X: ArrayLike, name: str, n: int, what: str, definite: bool) -> np.nd
     if np.any(bad):
         at = _first(bad)
         prop = "positive definite" if definite else "positive semi-definite"
-        raise ValueError(
+        raise ArgumentError(
             f"{name} = {X[at].tolist()!r}: not {prop} (smallest eigenvalue {ev[at][0]:.6g}); {rule}"
         )
     return X
@@ -123,9 +124,9 @@ def _shapes(
     """``A`` as ``(..., n, n)`` and ``B`` as ``(..., n, m)`` floats, or ValueError."""
     A, B = as_real_array(A, a), as_real_array(B, b)
     if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
-        raise ValueError(f"{a} has shape {A.shape}: must be square, (..., n, n)")
+        raise ArgumentError(f"{a} has shape {A.shape}: must be square, (..., n, n)")
     if B.ndim < 2 or B.shape[-2] != A.shape[-1]:
-        raise ValueError(f"{b} has shape {B.shape}: must be (..., {A.shape[-1]}, m), one row per state")
+        raise ArgumentError(f"{b} has shape {B.shape}: must be (..., {A.shape[-1]}, m), one row per state")
     return A, B, A.shape[-1], B.shape[-1]
 
 
@@ -152,7 +153,7 @@ def _riccati(
     margin = np.min(np.abs(lam.real), axis=-1)
     on_axis = np.atleast_1d(margin < 1e-9 * (1 + np.max(np.abs(lam), axis=-1)))
     if np.any(on_axis):
-        raise ValueError(
+        raise ArgumentError(
             f"system(s) {np.flatnonzero(on_axis).tolist()}: Hamiltonian eigenvalues on the imaginary axis; "
             f"{need}"
         )
@@ -162,7 +163,7 @@ def _riccati(
     sv = np.linalg.svd(U1, compute_uv=False)
     singular = np.atleast_1d(sv[..., -1] < 1e-12 * sv[..., 0])
     if np.any(singular):
-        raise ValueError(
+        raise ArgumentError(
             f"system(s) {np.flatnonzero(singular).tolist()}: no stabilising Riccati solution; {need}"
         )
     X = np.linalg.solve(np.swapaxes(U1, -1, -2), np.swapaxes(U2, -1, -2))
@@ -173,7 +174,7 @@ def _riccati(
     # eigenvalues, split by rounding to about 1e-8: caught here, by the closed loop
     marginal = np.atleast_1d(np.max(E.real, axis=-1) >= -1e-9 * (1 + np.max(np.abs(E), axis=-1)))
     if np.any(marginal):
-        raise ValueError(
+        raise ArgumentError(
             f"system(s) {np.flatnonzero(marginal).tolist()}: the closed loop keeps an eigenvalue on the "
             f"imaginary axis; {need}"
         )
@@ -371,7 +372,7 @@ def lqe(
     A, G, n, g = _shapes(A, G, "A", "G")
     C = as_real_array(C, "C")
     if C.ndim < 2 or C.shape[-1] != n:
-        raise ValueError(f"C has shape {C.shape}: must be (..., p, {n}), one column per state")
+        raise ArgumentError(f"C has shape {C.shape}: must be (..., p, {n}), one column per state")
     QN = _weight(QN, "QN", g, "noise input (column of G)", definite=False)
     RN = _weight(RN, "RN", C.shape[-2], "sensor (row of C)", definite=True)
     W = G @ QN @ np.swapaxes(G, -1, -2)
@@ -567,7 +568,7 @@ def input_margins(
     """
     A, B, n, m = _shapes(A, B)
     if m != 1:
-        raise ValueError(f"B has {m} columns: margins at the plant input need a single input")
+        raise ArgumentError(f"B has {m} columns: margins at the plant input need a single input")
     K = as_real_array(K, "K")
     if L is None:
         Acl = A - B @ K
@@ -577,7 +578,7 @@ def input_margins(
     batch = Acl.shape[:-2]
     unstable = np.max(np.linalg.eigvals(Acl).real, axis=-1) >= 0
     if np.any(unstable):
-        raise ValueError(
+        raise ArgumentError(
             f"system(s) {np.flatnonzero(unstable).tolist()}: the nominal loop (factor 1) "
             "is unstable: no margins"
         )

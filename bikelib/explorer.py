@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ArgumentError
 from .model import eigenvalues
 from .modes import TrackedModes, track_modes
 from .parameters import BenchmarkParameters
@@ -151,12 +152,12 @@ def apply_controls(p: BenchmarkParameters, values: Mapping[str, float]) -> Bench
     >>> apply_controls(benchmark(), {"speed": 5.0})
     Traceback (most recent call last):
     ...
-    ValueError: values has the key 'speed': not a control; the controls are mB, c, lam, w, hB, IRyy, IFyy
+    bikelib.errors.ArgumentError: values has the key 'speed': not a control; the controls are mB, c, lam, w, hB, IRyy, IFyy
     """
     by_key = {c.key: c for c in CONTROLS}
     unknown = [k for k in values if k not in by_key]
     if unknown:
-        raise ValueError(
+        raise ArgumentError(
             f"values has the key {unknown[0]!r}: not a control; the controls are {', '.join(by_key)}"
         )
     return p.replace(**{by_key[k].parameter: float(x) / by_key[k].scale for k, x in values.items()})

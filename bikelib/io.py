@@ -48,7 +48,7 @@ True
 >>> from_bicycleparameters(d | {"IRzz": 0.07})
 Traceback (most recent call last):
 ...
-ValueError: IRzz = 0.07 [kg m^2] breaks an assumption of the benchmark model: the rear wheel is axisymmetric, so IRzz must equal IRxx = 0.0603 (to a relative tolerance of 1e-09)
+bikelib.errors.ArgumentError: IRzz = 0.07 [kg m^2] breaks an assumption of the benchmark model: the rear wheel is axisymmetric, so IRzz must equal IRxx = 0.0603 (to a relative tolerance of 1e-09)
 """
 
 from __future__ import annotations
@@ -61,6 +61,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import NamedTuple
 
+from .errors import ArgumentError, ArgumentTypeError, BikelibError
 from .parameters import BICYCLEPARAMETERS_KEYS, BenchmarkParameters
 
 __all__ = [
@@ -177,15 +178,15 @@ def from_bicycleparameters(source: object, triangle_tolerance: float = 0.0) -> B
     >>> from_bicycleparameters(benchmark().to_dict() | {"yB": 0.01})
     Traceback (most recent call last):
     ...
-    ValueError: yB = 0.01 [m] breaks an assumption of the benchmark model: the bicycle is symmetric about its plane, so the centre of mass of the rear frame lies in it: yB must be 0 (to within 1e-09 times the wheelbase w = 1.02)
+    bikelib.errors.ArgumentError: yB = 0.01 [m] breaks an assumption of the benchmark model: the bicycle is symmetric about its plane, so the centre of mass of the rear frame lies in it: yB must be 0 (to within 1e-09 times the wheelbase w = 1.02)
     """
     values, origin = _read(source)
     try:
         return _to_parameters(values, triangle_tolerance)
-    except (TypeError, ValueError) as err:
+    except BikelibError as err:
         if origin is None:
             raise
-        raise type(err)(f"{origin}: {err}") from err
+        raise err.prefixed(origin) from err
 
 
 def bicycleparameters_speed(source: object) -> float | None:
@@ -227,17 +228,17 @@ def bicycleparameters_speed(source: object) -> float | None:
     >>> bicycleparameters_speed({"v": "fast"})
     Traceback (most recent call last):
     ...
-    TypeError: v = 'fast': must be a real number [m/s], not str
+    bikelib.errors.ArgumentTypeError: v = 'fast': must be a real number [m/s], not str
     """
     values, origin = _read(source)
     if "v" not in values:
         return None
     try:
         return _real("v", values["v"], "m/s")
-    except (TypeError, ValueError) as err:
+    except BikelibError as err:
         if origin is None:
             raise
-        raise type(err)(f"{origin}: {err}") from err
+        raise err.prefixed(origin) from err
 
 
 def to_bicycleparameters_yaml(
@@ -282,10 +283,12 @@ def to_bicycleparameters_yaml(
     (True, 5.0)
     """
     if not isinstance(p, BenchmarkParameters):
-        raise TypeError(f"p = {p!r}: must be a BenchmarkParameters (one bicycle), not {type(p).__name__}")
+        raise ArgumentTypeError(
+            f"p = {p!r}: must be a BenchmarkParameters (one bicycle), not {type(p).__name__}"
+        )
     speed = _real("v", v, "m/s")
     if not isinstance(rider, bool):
-        raise TypeError(f"rider = {rider!r}: must be True or False")
+        raise ArgumentTypeError(f"rider = {rider!r}: must be True or False")
     yaml = _import_yaml()
     path = Path(path)
     from . import __version__
@@ -320,7 +323,7 @@ def _to_parameters(values: Mapping[str, object], triangle_tolerance: float) -> B
         expected, scale = rule.expected(p), abs(rule.scale(p))
         if not abs(value - expected) <= REDUNDANT_RTOL * scale:
             fields = {"expected": expected, "scale": scale, "rtol": REDUNDANT_RTOL}
-            raise ValueError(
+            raise ArgumentError(
                 f"{key} = {value!r} [{rule.unit}] breaks an assumption of the benchmark model: "
                 f"{rule.assumption.format(**fields)} {rule.tolerance.format(**fields)}"
             )
@@ -331,9 +334,11 @@ def _real(name: str, value: object, unit: str) -> float:
     """The nominal value of ``value`` as a float, refused unless it is a finite real number."""
     nominal = getattr(value, "nominal_value", value)
     if isinstance(nominal, bool) or not isinstance(nominal, numbers.Real):
-        raise TypeError(f"{name} = {value!r}: must be a real number [{unit}], not {type(nominal).__name__}")
+        raise ArgumentTypeError(
+            f"{name} = {value!r}: must be a real number [{unit}], not {type(nominal).__name__}"
+        )
     if not math.isfinite(nominal):
-        raise ValueError(f"{name} = {value!r}: must be finite [{unit}]")
+        raise ArgumentError(f"{name} = {value!r}: must be finite [{unit}]")
     return float(nominal)
 
 
@@ -346,7 +351,7 @@ def _read(source: object) -> tuple[Mapping[str, object], str | None]:
             return _read_yaml(path), path.name
         if suffix == ".txt":
             return _read_text(path), path.name
-        raise ValueError(
+        raise ArgumentError(
             f"source = {str(source)!r}: a BicycleParameters file is a YAML set (.yml, .yaml) "
             "or a <Name>Benchmark.txt file"
         )
@@ -355,7 +360,7 @@ def _read(source: object) -> tuple[Mapping[str, object], str | None]:
     parameters = getattr(source, "parameters", None)
     if isinstance(parameters, Mapping):
         return _parameter_set(parameters, f"{type(source).__name__}.parameters"), None
-    raise TypeError(
+    raise ArgumentTypeError(
         f"source = {source!r}: expected a dict of parameters, an object with a "
         "'parameters' dict (a BicycleParameters Bicycle or parameter set), or the "
         "path of a .yml/.yaml or <Name>Benchmark.txt file"
@@ -369,7 +374,7 @@ def _parameter_set(mapping: Mapping[str, object], where: str) -> dict[str, objec
         if isinstance(inner, Mapping):
             return dict(inner)
     if mapping and all(isinstance(v, Mapping) for v in mapping.values()):
-        raise ValueError(
+        raise ArgumentError(
             f"{where} holds the sets {', '.join(map(repr, mapping))} but no 'Benchmark' set: "
             "compute the benchmark parameters in BicycleParameters first"
         )
@@ -394,24 +399,24 @@ def _read_yaml(path: Path) -> dict[str, object]:
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as err:
-        raise ValueError(f"{path.name}: not valid YAML: {err}") from None
+        raise ArgumentError(f"{path.name}: not valid YAML: {err}") from None
     if not isinstance(data, Mapping):
-        raise ValueError(
+        raise ArgumentError(
             f"{path.name}: a parameter set is a mapping of names to values, not {type(data).__name__}"
         )
     if "values" in data:
         if not isinstance(data["values"], Mapping):
-            raise ValueError(f"{path.name}: 'values' must be a mapping of names to values")
+            raise ArgumentError(f"{path.name}: 'values' must be a mapping of names to values")
         kind = data.get("parameterization")
         if kind is not None and str(kind).lower() not in _BENCHMARK_PARAMETERIZATIONS:
-            raise ValueError(
+            raise ArgumentError(
                 f"{path.name}: parameterization = {kind!r}: only the benchmark's "
                 "('benchmark' or 'Meijaard2007') can be read; convert the set to it in "
                 "BicycleParameters first"
             )
         extra = [k for k in data if k != "values" and k not in _YAML_METADATA]
         if extra:
-            raise ValueError(
+            raise ArgumentError(
                 f"{path.name}: unknown top-level key(s) {', '.join(map(repr, extra))} beside 'values' "
                 f"(expected {', '.join(_YAML_METADATA)})"
             )
@@ -440,9 +445,9 @@ def _read_text(path: Path) -> dict[str, float]:
         name, equals, rhs = (part.strip() for part in content.partition("="))
         where = f"{path.name}, line {number}"
         if not equals or not name or not rhs:
-            raise ValueError(f"{where}: {line.strip()!r} is not of the form 'name = value+/-uncertainty'")
+            raise ArgumentError(f"{where}: {line.strip()!r} is not of the form 'name = value+/-uncertainty'")
         if name in values:
-            raise ValueError(f"{where}: {name!r} is given a second time")
+            raise ArgumentError(f"{where}: {name!r} is given a second time")
         nominals = [_nominal_from_text(item.strip(), f"{where} ({name})") for item in rhs.split(",")]
         values[name] = sum(nominals) / len(nominals)
     return values
@@ -458,5 +463,5 @@ def _nominal_from_text(text: str, where: str) -> float:
         if len(parts) == 2:
             float(parts[1])
     except ValueError:
-        raise ValueError(f"{where}: {text!r} is not a number nor 'value+/-uncertainty'") from None
+        raise ArgumentError(f"{where}: {text!r} is not a number nor 'value+/-uncertainty'") from None
     return nominal

@@ -36,6 +36,7 @@ from pathlib import Path
 import sympy as sm
 from sympy.printing.jscode import JavascriptCodePrinter
 
+from .errors import ArgumentError
 from .model import QUANTITY_NAMES
 from .parameters import PARAMETER_NAMES, benchmark
 from .symbolic import matrices_in_quantities, parameter_symbols, quantity_definitions, quantity_symbols
@@ -207,7 +208,7 @@ class _Printer(JavascriptCodePrinter):
     def _print_Piecewise(self, expr: sm.Piecewise) -> str:
         *branches, (last, otherwise) = expr.args
         if otherwise != sm.true:
-            raise ValueError(f"{expr}: the last branch must hold otherwise")
+            raise ArgumentError(f"{expr}: the last branch must hold otherwise")
         test = "".join(f"({self._print(c)}) ? ({self._print(e)}) : " for e, c in branches)
         return f"({test}({self._print(last)}))"
 

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, TypeAlias
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch, check_bicycle
 from .validation import as_speeds, check_model_range
 
@@ -206,7 +207,7 @@ def intermediate_quantities(
     """
     unknown = sorted(set(overrides or {}) - set(QUANTITY_NAMES))
     if unknown:
-        raise ValueError(
+        raise ArgumentError(
             f"overrides = {unknown!r}: not intermediate quantities; "
             f"expected some of {', '.join(QUANTITY_NAMES)}"
         )
@@ -530,7 +531,7 @@ def first_order_form(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> tuple[np.ndarr
     M, C, K = (np.asarray(x, dtype=float) for x in (M, C, K))
     for name, x in (("M", M), ("C", C), ("K", K)):
         if x.shape[-2:] != (2, 2):
-            raise ValueError(f"{name} has shape {x.shape}: the matrices must be (..., 2, 2)")
+            raise ArgumentError(f"{name} has shape {x.shape}: the matrices must be (..., 2, 2)")
     Minv = np.linalg.inv(M)
     lower_q, lower_qd = -Minv @ K, -Minv @ C
     batch = np.broadcast_shapes(lower_q.shape[:-2], lower_qd.shape[:-2])
@@ -603,12 +604,12 @@ def state_space(p: BenchmarkParameters, v: float) -> control.StateSpace:
     >>> state_space(benchmark(), [4.0, 5.0])
     Traceback (most recent call last):
     ...
-    ValueError: v = [4.0, 5.0]: state_space takes one speed (a scalar)
+    bikelib.errors.ArgumentError: v = [4.0, 5.0]: state_space takes one speed (a scalar)
     """
     import control
 
     if np.ndim(v) != 0:
-        raise ValueError(f"v = {v!r}: state_space takes one speed (a scalar)")
+        raise ArgumentError(f"v = {v!r}: state_space takes one speed (a scalar)")
     A, B = state_matrices(p, v)
     return control.ss(
         A,

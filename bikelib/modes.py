@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import model
+from .errors import ArgumentError
 from .model import (
     characteristic_polynomial,
     eigenvalues,
@@ -100,10 +101,10 @@ class TrackedModes(NamedTuple):
         >>> tm.mode("wobble")
         Traceback (most recent call last):
         ...
-        ValueError: label = 'wobble': must be one of 'weave', 'capsize', 'caster'
+        bikelib.errors.ArgumentError: label = 'wobble': must be one of 'weave', 'capsize', 'caster'
         """
         if label not in MODE_LABELS:
-            raise ValueError(f"label = {label!r}: must be one of 'weave', 'capsize', 'caster'")
+            raise ArgumentError(f"label = {label!r}: must be one of 'weave', 'capsize', 'caster'")
         cols = [i for i, name in enumerate(MODE_LABELS) if name == label]
         return self.eigenvalues[:, cols[0]] if len(cols) == 1 else self.eigenvalues[:, cols]
 
@@ -166,9 +167,9 @@ def track_modes(p: BenchmarkParameters, speeds: ArrayLike) -> TrackedModes:
     """
     v = as_speeds(speeds, "speeds")
     if v.ndim != 1 or len(v) < 2:
-        raise ValueError(f"speeds = {speeds!r}: need a 1-D array of at least two speeds")
+        raise ArgumentError(f"speeds = {speeds!r}: need a 1-D array of at least two speeds")
     if np.any(np.diff(v) <= 0):
-        raise ValueError(f"speeds = {speeds!r}: speeds must be strictly increasing")
+        raise ArgumentError(f"speeds = {speeds!r}: speeds must be strictly increasing")
     raw = eigenvalues_in_chunks(p, v, sort=False)  # (n, 4), in LAPACK's arbitrary order
     steps = np.empty((len(v), 4), dtype=np.int8)  # 4 bytes per speed
     steps[0] = np.arange(4)
@@ -507,13 +508,15 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
 
     speed = as_speeds(v, "v")
     if speed.ndim != 0:
-        raise ValueError(f"v = {short_repr(v)}: free_response takes one speed (a scalar) [m/s]")
+        raise ArgumentError(f"v = {short_repr(v)}: free_response takes one speed (a scalar) [m/s]")
     state = as_real_array(x0, "x0", finite=False)
     if state.shape != (4,) or not np.all(np.isfinite(state)):
-        raise ValueError(f"x0 = {short_repr(x0)}: must be 4 finite numbers (phi, delta, phi_dot, delta_dot)")
+        raise ArgumentError(
+            f"x0 = {short_repr(x0)}: must be 4 finite numbers (phi, delta, phi_dot, delta_dot)"
+        )
     times = as_real_array(t, "t")
     if times.ndim != 1:
-        raise ValueError(f"t has shape {times.shape}: times must be a finite 1-D array [s]")
+        raise ArgumentError(f"t has shape {times.shape}: times must be a finite 1-D array [s]")
     A, _ = state_matrices(p, speed)
     with np.errstate(over="ignore", invalid="ignore"):  # refused below, by name
         x = expm(A * times[:, None, None]) @ state
@@ -521,7 +524,7 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
     if np.any(bad):
         k = int(np.argmax(bad))
         rate = float(np.max(np.abs(np.linalg.eigvals(A))))
-        raise ValueError(
+        raise ArgumentError(
             f"t = {short_repr(t)}: the free response overflows the floating-point range at t = {times[k]:g} s "
             f"(e^(A t) with |A t| up to {rate * abs(times[k]):.3g}: the bicycle's eigenvalues reach "
             f"{rate:.3g} 1/s in modulus); take shorter times"

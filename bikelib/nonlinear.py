@@ -56,6 +56,7 @@ import sympy as sm
 import sympy.physics.mechanics as me
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError, ArgumentTypeError
 from .model import STATE_NAMES as LINEAR_STATE_NAMES
 from .parameters import PARAMETER_NAMES, BenchmarkParameters, ParameterBatch
 from .symbolic import parameter_symbols
@@ -403,7 +404,7 @@ def _param_values(
         return _rolling_wheels(np.array([getattr(p, n) for n in PARAMETER_NAMES]))
     if isinstance(p, ParameterBatch):
         if not all(p.shape):
-            raise ValueError(f"p = {p!r}: an empty batch of bicycles")
+            raise ArgumentError(f"p = {p!r}: an empty batch of bicycles")
         return _rolling_wheels(np.stack([getattr(p, n) for n in PARAMETER_NAMES]))
     if (
         isinstance(p, Sequence)
@@ -412,7 +413,7 @@ def _param_values(
         and all(isinstance(b, BenchmarkParameters) for b in p)
     ):
         return _rolling_wheels(np.array([[getattr(b, n) for n in PARAMETER_NAMES] for b in p]).T)
-    raise TypeError(
+    raise ArgumentTypeError(
         f"p = {short_repr(p)}: must be a BenchmarkParameters, a ParameterBatch or a non-empty sequence "
         "of BenchmarkParameters; make one from a dict with BenchmarkParameters.from_dict(d)"
     )
@@ -431,7 +432,7 @@ def _rolling_wheels(pv: np.ndarray) -> np.ndarray:
         radius = pv[PARAMETER_NAMES.index(name)]
         if np.any(radius == 0.0):
             where = "" if np.ndim(radius) == 0 else f" (bicycle {np.argwhere(radius == 0.0)[0].tolist()})"
-            raise ValueError(
+            raise ArgumentError(
                 f"{name} = 0.0 [m]{where}: the nonlinear Whipple bicycle rolls on wheels of positive "
                 "radius; a skate (zero radius) is a bicycle of the linear model only"
             )
@@ -441,7 +442,7 @@ def _rolling_wheels(pv: np.ndarray) -> np.ndarray:
 def _one_bicycle(p: object) -> np.ndarray:
     """The 26 parameter values (26,) of one bicycle, or a TypeError naming ``p``."""
     if not isinstance(p, BenchmarkParameters):
-        raise TypeError(
+        raise ArgumentTypeError(
             f"p = {short_repr(p)}: must be one bicycle, a BenchmarkParameters; make one from a dict "
             "with BenchmarkParameters.from_dict(d)"
         )
@@ -471,7 +472,7 @@ def _dependent_speeds(
     try:
         ud = -np.linalg.solve(A[..., _DEPENDENT], (A[..., _INDEPENDENT] @ ui[..., None]))[..., 0]
     except np.linalg.LinAlgError:
-        raise ValueError(
+        raise ArgumentError(
             "x: the rolling constraints are singular at this state (they do not fix the yaw, "
             "pitch and front wheel rates); it is not a configuration the model can run"
         ) from None
@@ -515,15 +516,15 @@ def _numbers(value: ArrayLike, name: str) -> np.ndarray:
     try:
         arr = np.asarray(value)
     except ValueError:  # ragged
-        raise ValueError(f"{name} = {short_repr(value)}: must be a rectangular array of numbers") from None
+        raise ArgumentError(f"{name} = {short_repr(value)}: must be a rectangular array of numbers") from None
     if arr.dtype.kind not in "biufc" or isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} = {short_repr(value)}: must be numbers, not {type(value).__name__}")
+        raise ArgumentTypeError(f"{name} = {short_repr(value)}: must be numbers, not {type(value).__name__}")
     arr = arr.astype(complex if arr.dtype.kind == "c" else float)
     bad = ~np.isfinite(arr)
     if np.any(bad):
         where = tuple(int(i) for i in np.argwhere(bad)[0])
         first = f" ({name}[{', '.join(map(str, where))}] = {arr[where].item()!r})" if where else ""
-        raise ValueError(f"{name} = {short_repr(value)}: must be finite{first}")
+        raise ArgumentError(f"{name} = {short_repr(value)}: must be finite{first}")
     return arr
 
 
@@ -531,7 +532,7 @@ def _check_state(x: ArrayLike) -> np.ndarray:
     """States ``(..., 11)``: finite numbers, the roll inside (-pi/2, pi/2)."""
     arr = _numbers(x, "x")
     if arr.shape[-1:] != (_N_STATES,):
-        raise ValueError(
+        raise ArgumentError(
             f"x has shape {arr.shape}: the state has {_N_STATES} entries along the "
             "last axis (8 coordinates, then the roll, rear wheel and steer rates)"
         )
@@ -539,7 +540,7 @@ def _check_state(x: ArrayLike) -> np.ndarray:
     bad = np.abs(roll) >= np.pi / 2
     if np.any(bad):
         value = float(roll[bad][0]) if roll.ndim else float(roll)
-        raise ValueError(
+        raise ArgumentError(
             f"x: the roll x[..., {STATE['phi']}] = {value!r} must lie in (-pi/2, pi/2) [rad] "
             "(at pi/2 the bicycle lies on the ground)"
         )
@@ -560,14 +561,14 @@ def _constraint_determinant(pv: np.ndarray, x: np.ndarray) -> float:
 def _check_torques(torques: ArrayLike) -> np.ndarray:
     T = _numbers(torques, "torques")
     if T.shape[-1:] != (2,):
-        raise ValueError(f"torques has shape {T.shape}: must be (2,) or (..., 2) [N m]")
+        raise ArgumentError(f"torques has shape {T.shape}: must be (2,) or (..., 2) [N m]")
     return T
 
 
 def _finite(values: np.ndarray, what: str) -> np.ndarray:
     """``values`` unless some are not finite: then a ValueError saying ``what`` overflowed."""
     if not np.all(np.isfinite(values)):
-        raise ValueError(
+        raise ArgumentError(
             f"{what} are not finite (the numbers overflow): the inputs are too large for the model"
         )
     return values
@@ -628,7 +629,7 @@ def _batch_shape(pv: np.ndarray, x: np.ndarray, T: np.ndarray | None = None) -> 
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:
-        raise ValueError(
+        raise ArgumentError(
             "the batch shapes " + ", ".join(f"{k} {v}" for k, v in shapes.items()) + " do not broadcast"
         ) from None
 
@@ -648,7 +649,7 @@ def _state_derivative(pv: np.ndarray, x: np.ndarray, T: np.ndarray) -> np.ndarra
     try:
         udot = np.linalg.solve(kkt, rhs[..., None])[..., :6, 0]
     except np.linalg.LinAlgError:
-        raise ValueError(
+        raise ArgumentError(
             "x: the equations of motion are singular at this state (the constrained mass matrix "
             "cannot be inverted); it is not a configuration the model can run"
         ) from None
@@ -698,11 +699,11 @@ def pitch_angle(p: BenchmarkParameters, roll: ArrayLike = 0.0, steer: ArrayLike 
     angles = {"roll": as_real_array(roll, "roll"), "steer": as_real_array(steer, "steer")}
     for name, val in angles.items():
         if not np.all(np.abs(val) < np.pi / 2):
-            raise ValueError(f"{name} = {short_repr(val.tolist())}: must lie in (-pi/2, pi/2) [rad]")
+            raise ArgumentError(f"{name} = {short_repr(val.tolist())}: must lie in (-pi/2, pi/2) [rad]")
     try:
         phi, delta = np.broadcast_arrays(angles["roll"], angles["steer"])
     except ValueError:
-        raise ValueError(
+        raise ArgumentError(
             f"roll and steer have shapes {angles['roll'].shape} and {angles['steer'].shape}: "
             "they must broadcast together"
         ) from None
@@ -748,7 +749,7 @@ def _solve_pitch(pv: np.ndarray, phi: np.ndarray, delta: np.ndarray) -> np.ndarr
         change = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) <= 0)
         if change.size == 0:
             where = "below" if h.min() > 0 else "above"  # z points down
-            raise ValueError(
+            raise ArgumentError(
                 f"roll = {float(phi[k])!r}, steer = {float(delta[k])!r}: no pitch puts the front wheel "
                 f"on the ground (at every pitch its lowest point stays {np.abs(h).min():.3g} to "
                 f"{np.abs(h).max():.3g} m {where} the ground plane); no configuration of the bicycle "
@@ -879,7 +880,7 @@ def initial_state(
     _one_bicycle(p)
     speed = as_speeds(v)
     if speed.ndim != 0:
-        raise ValueError(f"v = {short_repr(v)}: initial_state takes one speed (a scalar) [m/s]")
+        raise ArgumentError(f"v = {short_repr(v)}: initial_state takes one speed (a scalar) [m/s]")
     v = float(speed)
     roll, steer = as_real_scalar(roll, "roll"), as_real_scalar(steer, "steer")
     roll_rate = as_real_scalar(roll_rate, "roll_rate")
@@ -1137,7 +1138,7 @@ def simulate(
     >>> simulate(benchmark(), 5.0, [0.0, float("inf")])
     Traceback (most recent call last):
     ...
-    ValueError: t = [0.0, inf]: must be finite
+    bikelib.errors.ArgumentError: t = [0.0, inf]: must be finite
     """
     from scipy.integrate import solve_ivp
 
@@ -1145,24 +1146,24 @@ def simulate(
     times = as_times(t, "t", from_zero=True)
     fall_angle = as_real_scalar(fall_angle, "fall_angle")
     if not 0.0 < fall_angle < np.pi / 2:
-        raise ValueError(f"fall_angle = {fall_angle!r}: must lie in (0, pi/2) [rad]")
+        raise ArgumentError(f"fall_angle = {fall_angle!r}: must lie in (0, pi/2) [rad]")
     x0 = initial_state(p, v, roll, steer, roll_rate, steer_rate)  # refuses roll and steer off the ground
     roll = float(x0[STATE["phi"]])
     if abs(roll) >= fall_angle:
-        raise ValueError(
+        raise ArgumentError(
             f"roll = {roll!r}: the bicycle would start fallen, at or past fall_angle = {fall_angle!r} "
             "[rad]; |roll| must be smaller than fall_angle"
         )
     rtol = as_real_scalar(rtol, "rtol")
     if not 1e-13 <= rtol < 1.0:
-        raise ValueError(f"rtol = {rtol!r}: must lie in [1e-13, 1) (the integrator's relative tolerance)")
+        raise ArgumentError(f"rtol = {rtol!r}: must lie in [1e-13, 1) (the integrator's relative tolerance)")
     atol = as_real_scalar(atol, "atol", positive=True)
     if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)):
-        raise TypeError(f"max_steps = {max_steps!r}: must be a positive integer")
+        raise ArgumentTypeError(f"max_steps = {max_steps!r}: must be a positive integer")
     if max_steps < 1:
-        raise ValueError(f"max_steps = {max_steps!r}: must be a positive integer")
+        raise ArgumentError(f"max_steps = {max_steps!r}: must be a positive integer")
     if torques is not None and not callable(torques):
-        raise TypeError(
+        raise ArgumentTypeError(
             f"torques = {short_repr(torques)}: must be a function torques(t, x) -> (T_phi, T_delta)"
         )
     zero = np.zeros(2)
@@ -1177,18 +1178,18 @@ def simulate(
         except ValueError:
             kind = "O"
         if kind not in "biuf":
-            raise TypeError(
+            raise ArgumentTypeError(
                 f"torques(t, x) = {short_repr(value)} at t = {float(time_):.6g} s: must return two real numbers "
                 "(T_phi, T_delta) [N m]"
             )
         if T.shape != (2,):
-            raise ValueError(
+            raise ArgumentError(
                 f"torques(t, x) has shape {T.shape} at t = {float(time_):.6g} s: must return two numbers "
                 "(T_phi, T_delta) [N m]"
             )
         T = T.astype(float)
         if not np.all(np.isfinite(T)):
-            raise ValueError(
+            raise ArgumentError(
                 f"torques(t, x) = {T.tolist()!r} at t = {float(time_):.6g} s: the torques must be finite [N m]; "
                 "the motion is not integrated through them"
             )
@@ -1221,7 +1222,7 @@ def simulate(
             xd = _state_derivative(pv, x, T)
             if np.all(np.isfinite(xd)):
                 return xd
-        raise ValueError(
+        raise ArgumentError(
             f"the equations of motion are not finite {where(time_, x, T)}: the motion left the range "
             "of the model (rates or torques too large); the run is refused rather than integrated "
             "through non-finite values"
@@ -1236,7 +1237,7 @@ def simulate(
         rates = np.abs(x[_N_Q:])
         if not np.all(rates <= max_rate):
             name = STATE_NAMES[_N_Q + int(np.argmax(rates))]
-            raise ValueError(
+            raise ArgumentError(
                 f"the motion leaves the range of the model {where(time_, x, last[0][2])}: the rate {name} = "
                 f"{x[STATE[name]]:.6g} rad/s exceeds 2 MAX_SPEED / min(rR, rF) = {max_rate:.6g} rad/s (points "
                 f"of the bicycle faster than about {2 * MAX_SPEED:g} m/s); the torques or the initial rates are "
@@ -1247,7 +1248,7 @@ def simulate(
     falls.terminal = True  # type: ignore[attr-defined]  # how solve_ivp marks a terminal event
     det0 = _constraint_determinant(pv, x0)
     if not abs(det0) > 0:
-        raise ValueError(
+        raise ArgumentError(
             f"roll = {roll!r}, steer = {float(x0[STATE['delta']])!r}: the bicycle starts at a kinematic "
             "singularity of the rolling constraints (they do not determine the yaw and pitch rates)"
         )
@@ -1271,14 +1272,14 @@ def simulate(
         )
     if sol.status == 1 and sol.t_events[1].size:
         at, x_at = float(sol.t_events[1][0]), sol.y_events[1][0]
-        raise ValueError(
+        raise ArgumentError(
             f"t = {short_repr(t)}: at t = {at:.6g} s (roll = {x_at[STATE['phi']]:.6g}, steer = "
             f"{x_at[STATE['delta']]:.6g} rad) the bicycle reaches a kinematic singularity of the rolling "
             "constraints (the front wheel turned across the rear frame's heading: the yaw and pitch rates "
             "are not determined), where the model cannot go on; simulate up to an earlier time"
         )
     if sol.status < 0:
-        raise ValueError(
+        raise ArgumentError(
             f"rtol = {rtol!r}, atol = {atol!r}: the integrator cannot meet these tolerances "
             f"{where(*last[0])} ({sol.message}); the motion is too violent for them (torques or rates "
             "too large), or they are too tight"

@@ -24,6 +24,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from .errors import ArgumentError
 from .model import INPUT_NAMES, QUANTITY_NAMES, STATE_NAMES
 from .parameters import PARAMETER_NAMES, BenchmarkParameters
 
@@ -209,7 +210,7 @@ def symbols(group: str | None = None) -> tuple[Symbol, ...]:
     if group is None:
         return _SYMBOLS
     if group not in GROUPS:
-        raise ValueError(f"group = {group!r}: must be one of {', '.join(GROUPS)}")
+        raise ArgumentError(f"group = {group!r}: must be one of {', '.join(GROUPS)}")
     return tuple(s for s in _SYMBOLS if s.group == group)
 
 
@@ -239,12 +240,12 @@ def lookup(name: str) -> Symbol:
     >>> lookup("mass")
     Traceback (most recent call last):
     ...
-    ValueError: name = 'mass': no such symbol in bikelib.notation
+    bikelib.errors.ArgumentError: name = 'mass': no such symbol in bikelib.notation
     """
     for s in _SYMBOLS:
         if s.name == name:
             return s
-    raise ValueError(f"name = {name!r}: no such symbol in bikelib.notation")
+    raise ArgumentError(f"name = {name!r}: no such symbol in bikelib.notation")
 
 
 def latex_unit(unit: str) -> str:

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError, ArgumentTypeError, NotPhysicalError
 from .validation import as_real_array
 
 __all__ = [
@@ -31,6 +32,7 @@ __all__ = [
     "PARAMETER_NAMES",
     "BODY_NAMES",
     "POSITIVE_NAMES",
+    "PHYSICAL_RULES",
     "NONNEGATIVE_NAMES",
     "two_mass_skate",
     "with_rear_load",
@@ -49,6 +51,21 @@ POSITIVE_NAMES = ("w", "g", "mB", "mH")
 #: a wheel of zero mass has no inertia. The two-mass-skate bicycle
 #: (:func:`two_mass_skate`) has both.
 NONNEGATIVE_NAMES = ("rR", "rF", "mR", "mF")
+
+#: The physical rules of :func:`check_physical` by the name that
+#: :class:`bikelib.errors.NotPhysicalError` carries as ``rule`` (and the site's
+#: JavaScript reports too), each with what it asks, in words.
+PHYSICAL_RULES = {
+    "finite": "every parameter is a finite number",
+    "positive": "the wheelbase, gravity and the masses of the two frames are positive",
+    "nonnegative": "the wheels' radii and masses are positive or zero",
+    "steer_tilt": "the steer axis tilt lies in (-pi/2, pi/2)",
+    "above_ground": "the centres of mass of the two frames are above the ground",
+    "skate": "a wheel of zero radius (a skate) does not spin: its spin inertia is zero",
+    "massless": "a wheel of zero mass has no inertia",
+    "semidefinite": "every inertia tensor is positive semi-definite",
+    "triangle": "every body's principal moments of inertia obey the triangle inequality",
+}
 
 BODY_NAMES = {
     "R": "rear wheel",
@@ -168,7 +185,7 @@ class BenchmarkParameters:
     >>> p.replace(mR=-2.0)
     Traceback (most recent call last):
     ...
-    ValueError: mR = -2.0 [kg]: rear wheel mass must be positive or zero (zero: a massless wheel)
+    bikelib.errors.NotPhysicalError: mR = -2.0 [kg]: rear wheel mass must be positive or zero (zero: a massless wheel)
     """
 
     w: float = _param("m", "w", "wheelbase")
@@ -203,7 +220,9 @@ class BenchmarkParameters:
         for name in PARAMETER_NAMES:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
-                raise TypeError(f"{name} = {value!r}: must be a real number, not {type(value).__name__}")
+                raise ArgumentTypeError(
+                    f"{name} = {value!r}: must be a real number, not {type(value).__name__}"
+                )
             # Store plain floats so that arithmetic and printing are uniform.
             object.__setattr__(self, name, float(value))
         check_physical(self.to_dict(), self.triangle_tolerance)
@@ -232,7 +251,7 @@ class BenchmarkParameters:
         [2.0, 10.0, 11.0]
         """
         if body not in BODY_NAMES:
-            raise ValueError(f"body = {body!r}: must be one of {list(BODY_NAMES)}")
+            raise ArgumentError(f"body = {body!r}: must be one of {list(BODY_NAMES)}")
         small, middle, large = principal_moments(self.to_dict(), body)
         return float(small), float(middle), float(large)
 
@@ -274,7 +293,7 @@ class BenchmarkParameters:
         try:
             return _FIELDS[name].metadata
         except KeyError:
-            raise ValueError(
+            raise ArgumentError(
                 f"name = {name!r}: not a benchmark parameter; expected one of {', '.join(PARAMETER_NAMES)}"
             ) from None
 
@@ -356,7 +375,7 @@ class BenchmarkParameters:
         >>> BenchmarkParameters.description("v")  # doctest: +ELLIPSIS
         Traceback (most recent call last):
         ...
-        ValueError: name = 'v': not a benchmark parameter; expected one of w, c, lam, g, rR, ...
+        bikelib.errors.ArgumentError: name = 'v': not a benchmark parameter; expected one of w, c, lam, g, rR, ...
         """
         return cls._meta(name)["description"]
 
@@ -402,14 +421,16 @@ class BenchmarkParameters:
         >>> BenchmarkParameters.from_dict(d)
         Traceback (most recent call last):
         ...
-        ValueError: unknown parameter(s) 'mb' (did you mean 'mB'?); missing parameter(s) 'mB'
+        bikelib.errors.ArgumentError: unknown parameter(s) 'mb' (did you mean 'mB'?); missing parameter(s) 'mB'
         >>> BenchmarkParameters.from_dict(benchmark().to_dict() | {"IRzz": 0.0603})
         Traceback (most recent call last):
         ...
-        ValueError: 'IRzz' is a key of BicycleParameters, not a benchmark parameter: read such a set with bikelib.io.from_bicycleparameters, which checks it
+        bikelib.errors.ArgumentError: 'IRzz' is a key of BicycleParameters, not a benchmark parameter: read such a set with bikelib.io.from_bicycleparameters, which checks it
         """
         if not isinstance(values, Mapping):
-            raise TypeError(f"values = {values!r}: must be a mapping (a dict) of parameter names to values")
+            raise ArgumentTypeError(
+                f"values = {values!r}: must be a mapping (a dict) of parameter names to values"
+            )
         foreign: list[str] = []
         if any(k not in _FIELDS for k in values):
             foreign = [k for k in values if k in BICYCLEPARAMETERS_KEYS]
@@ -430,7 +451,7 @@ class BenchmarkParameters:
         if missing:
             problems.append("missing parameter(s) " + ", ".join(map(repr, missing)))
         if problems:
-            raise ValueError("; ".join(problems))
+            raise ArgumentError("; ".join(problems))
         plain = {k: getattr(v, "nominal_value", v) for k, v in values.items()}
         return cls(**plain, triangle_tolerance=triangle_tolerance)  # type: ignore[arg-type]  # checked there
 
@@ -481,11 +502,11 @@ class BenchmarkParameters:
         >>> benchmark().replace(mb=50.0)
         Traceback (most recent call last):
         ...
-        ValueError: unknown parameter(s) 'mb' (did you mean 'mB'?); expected some of w, c, lam, g, rR, mR, IRxx, IRyy, xB, zB, mB, IBxx, IByy, IBzz, IBxz, xH, zH, mH, IHxx, IHyy, IHzz, IHxz, rF, mF, IFxx, IFyy
+        bikelib.errors.ArgumentError: unknown parameter(s) 'mb' (did you mean 'mB'?); expected some of w, c, lam, g, rR, mR, IRxx, IRyy, xB, zB, mB, IBxx, IByy, IBzz, IBxz, xH, zH, mH, IHxx, IHyy, IHzz, IHxz, rF, mF, IFxx, IFyy
         """
         unknown = _unknown_names(changes)
         if unknown:
-            raise ValueError(f"{unknown}; expected some of {', '.join(PARAMETER_NAMES)}")
+            raise ArgumentError(f"{unknown}; expected some of {', '.join(PARAMETER_NAMES)}")
         return dataclasses.replace(self, **{k: getattr(v, "nominal_value", v) for k, v in changes.items()})
 
     def _repr_html_(self) -> str:
@@ -569,7 +590,7 @@ def _first_failure(mask: np.ndarray, shape: tuple[int, ...]) -> tuple[int, ...] 
 
 
 def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 0.0) -> None:
-    """Raise a ValueError if a bicycle (or any bicycle of a batch) is not physical.
+    """Raise NotPhysicalError (a ValueError) if a bicycle (or any bicycle of a batch) is not physical.
 
     The one copy of the physical rules, for :class:`BenchmarkParameters` and
     :class:`ParameterBatch` alike:
@@ -598,8 +619,9 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
 
     Raises
     ------
-    ValueError
-        Naming the first rule broken.
+    bikelib.errors.NotPhysicalError
+        Naming the first rule broken (its ``parameter`` and ``rule``, a key
+        of :data:`PHYSICAL_RULES`).
     TypeError
         If ``triangle_tolerance`` is not a real number.
 
@@ -609,26 +631,26 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
     >>> check_physical({**d, "mB": [50.0, -1.0]})
     Traceback (most recent call last):
     ...
-    ValueError: mB[1] = -1.0 [kg]: rear frame (with rider) mass must be positive
+    bikelib.errors.NotPhysicalError: mB[1] = -1.0 [kg]: rear frame (with rider) mass must be positive
     >>> check_physical(two_mass_skate().to_dict())  # point masses on skates: accepted
     >>> check_physical({**d, "rF": 0.0})
     Traceback (most recent call last):
     ...
-    ValueError: rF = 0.0 [m]: a front wheel of zero radius is a skate, which does not spin, so its spin inertia IFyy must be zero too, not 0.28 [kg m^2]
+    bikelib.errors.NotPhysicalError: rF = 0.0 [m]: a front wheel of zero radius is a skate, which does not spin, so its spin inertia IFyy must be zero too, not 0.28 [kg m^2]
     """
     tol = triangle_tolerance
     if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
-        raise TypeError(
+        raise ArgumentTypeError(
             f"triangle_tolerance = {tol!r}: must be a real number in [0, 1), not {type(tol).__name__}"
         )
     if not (math.isfinite(tol) and 0.0 <= tol < 1.0):
-        raise ValueError(f"triangle_tolerance = {tol!r}: must lie in [0, 1)")
+        raise ArgumentError(f"triangle_tolerance = {tol!r}: must lie in [0, 1)")
     arrays = {name: np.asarray(values[name], dtype=float) for name in PARAMETER_NAMES}
     try:
         shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
     except ValueError:
         shapes = {n: a.shape for n, a in arrays.items() if a.shape}
-        raise ValueError(f"parameter arrays of shapes {shapes} do not broadcast together") from None
+        raise ArgumentError(f"parameter arrays of shapes {shapes} do not broadcast together") from None
 
     def where(index: tuple[int, ...]) -> str:
         return f"[{', '.join(map(str, index))}]" if shape else ""
@@ -637,6 +659,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
         return float(np.broadcast_to(value, shape)[index])
 
     def refuse(
+        kind: str,
         name: str,
         mask: np.ndarray,
         rule: str | Callable[[tuple[int, ...]], str],
@@ -648,23 +671,34 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
             return
         shown = at(arrays[name] if value is None else value, index)
         text = rule(index) if callable(rule) else rule
-        raise ValueError(f"{name}{where(index)} = {shown!r}{text}")
+        raise NotPhysicalError(f"{name}{where(index)} = {shown!r}{text}", name, kind)
 
     def meta(name: str) -> tuple[str, str]:
         return _FIELDS[name].metadata["unit"], _FIELDS[name].metadata["description"]
 
     for name, a in arrays.items():
-        refuse(name, ~np.isfinite(a), ": must be finite")
+        refuse("finite", name, ~np.isfinite(a), ": must be finite")
     for name in POSITIVE_NAMES:
         unit, description = meta(name)
-        refuse(name, arrays[name] <= 0.0, f" [{unit}]: {description} must be positive")
+        refuse("positive", name, arrays[name] <= 0.0, f" [{unit}]: {description} must be positive")
     for name in NONNEGATIVE_NAMES:
         unit, description = meta(name)
         zero = "a massless wheel" if name.startswith("m") else "a skate, which does not spin"
-        refuse(name, arrays[name] < 0.0, f" [{unit}]: {description} must be positive or zero (zero: {zero})")
-    refuse("lam", np.abs(arrays["lam"]) >= math.pi / 2, " [rad]: steer axis tilt must lie in (-pi/2, pi/2)")
+        refuse(
+            "nonnegative",
+            name,
+            arrays[name] < 0.0,
+            f" [{unit}]: {description} must be positive or zero (zero: {zero})",
+        )
+    refuse(
+        "steer_tilt",
+        "lam",
+        np.abs(arrays["lam"]) >= math.pi / 2,
+        " [rad]: steer axis tilt must lie in (-pi/2, pi/2)",
+    )
     for name, body_name in (("zB", BODY_NAMES["B"]), ("zH", BODY_NAMES["H"])):
         refuse(
+            "above_ground",
             name,
             arrays[name] >= 0.0,
             f" [m]: the centre of mass of the {body_name} must be above "
@@ -674,6 +708,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
         wheel = BODY_NAMES[body]
         spin, diameter = arrays[f"I{body}yy"], arrays[f"I{body}xx"]
         refuse(
+            "skate",
             f"r{body}",
             (arrays[f"r{body}"] == 0.0) & (spin != 0.0),
             lambda i, b=body, w=wheel, spin=spin: (
@@ -682,6 +717,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
             ),
         )
         refuse(
+            "massless",
             f"m{body}",
             (arrays[f"m{body}"] == 0.0) & ((spin != 0.0) | (diameter != 0.0)),
             lambda i, b=body, w=wheel, spin=spin, diameter=diameter: (
@@ -695,6 +731,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
         for key, value in (("xx", ixx), ("yy", iyy), ("zz", izz)):
             param = f"I{body}{key}"
             refuse(
+                "semidefinite",
                 param if param in arrays else f"I{body}xx",
                 value < 0.0,
                 f" [kg m^2]: {semi_definite}, so {param} must not be negative",
@@ -708,6 +745,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
             xz = f"I{body}xz"
             for zero in (f"I{body}xx", f"I{body}zz"):  # name a vanishing moment, the cause
                 refuse(
+                    "semidefinite",
                     zero,
                     broken & (arrays[zero] == 0.0),
                     lambda i, zero=zero, xz=xz, ixz=ixz, sd=semi_definite: (
@@ -716,6 +754,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
                     ),
                 )
             refuse(
+                "semidefinite",
                 xz,
                 broken,
                 lambda i, b=body, sd=semi_definite, product=ixx * izz: (
@@ -733,9 +772,11 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
                 f"({s_:.6g}, {m_:.6g}, {l_:.6g}) kg m^2 break the triangle inequality: the largest "
             )
             if s_ + m_ <= 0.0:
-                raise ValueError(
+                raise NotPhysicalError(
                     head + "is not zero, but the other two are (a body whose moments vanish about "
-                    "two axes is a point or a rod, and has none about the third either)"
+                    "two axes is a point or a rod, and has none about the third either)",
+                    body,
+                    "triangle",
                 )
             e = float(l_ / (s_ + m_) - 1.0)
             accept = (
@@ -743,7 +784,9 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
                 if e < 1.0
                 else "No triangle_tolerance (< 1) accepts this"
             )
-            raise ValueError(head + f"exceeds the sum of the other two by {100 * e:.3g} %. {accept}")
+            raise NotPhysicalError(
+                head + f"exceeds the sum of the other two by {100 * e:.3g} %. {accept}", body, "triangle"
+            )
 
 
 class ParameterBatch:
@@ -779,7 +822,7 @@ class ParameterBatch:
     >>> benchmark().vary(mb=[1.0])
     Traceback (most recent call last):
     ...
-    ValueError: unknown parameter(s) 'mb' (did you mean 'mB'?)
+    bikelib.errors.ArgumentError: unknown parameter(s) 'mb' (did you mean 'mB'?)
     """
 
     __slots__ = ("_values", "shape")
@@ -788,13 +831,13 @@ class ParameterBatch:
 
     def __init__(self, values: Mapping[str, ArrayLike], *, triangle_tolerance: float = 0.0) -> None:
         if not isinstance(values, Mapping):
-            raise TypeError(f"values = {values!r}: must be a mapping of parameter names to arrays")
+            raise ArgumentTypeError(f"values = {values!r}: must be a mapping of parameter names to arrays")
         problems = [_unknown_names(values)] if _unknown_names(values) else []
         missing = [k for k in PARAMETER_NAMES if k not in values]
         if missing:
             problems.append("missing parameter(s) " + ", ".join(map(repr, missing)))
         if problems:
-            raise ValueError("; ".join(problems))
+            raise ArgumentError("; ".join(problems))
         # real numbers, rectangular, no bools (a single bicycle refuses them too); finite is a physical rule
         values = {name: as_real_array(values[name], name, finite=False) for name in PARAMETER_NAMES}
         check_physical(values, triangle_tolerance)
@@ -866,11 +909,11 @@ def check_bicycle(p: object, name: str = "p") -> None:
     >>> check_bicycle({"w": 1.02})
     Traceback (most recent call last):
     ...
-    TypeError: p = {'w': 1.02}: must be a BenchmarkParameters or a ParameterBatch; make one from a dict with BenchmarkParameters.from_dict(d)
+    bikelib.errors.ArgumentTypeError: p = {'w': 1.02}: must be a BenchmarkParameters or a ParameterBatch; make one from a dict with BenchmarkParameters.from_dict(d)
     """
     if not isinstance(p, (BenchmarkParameters, ParameterBatch)):
         shown = repr(p) if len(repr(p)) <= 80 else repr(p)[:77] + "..."
-        raise TypeError(
+        raise ArgumentTypeError(
             f"{name} = {shown}: must be a BenchmarkParameters or a ParameterBatch; "
             "make one from a dict with BenchmarkParameters.from_dict(d)"
         )

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError
 from .geometry import bicycle_geometry
 from .modes import MODE_LABELS, TrackedModes
 from .parameters import BenchmarkParameters
@@ -466,7 +467,7 @@ def plot_eigenvalues_vs_speed(
     """
 
     if part not in ("real", "imag"):
-        raise ValueError(f"part = {part!r}: must be 'real' or 'imag'")
+        raise ArgumentError(f"part = {part!r}: must be 'real' or 'imag'")
     ax = _new_axes(ax)
     values = modes.eigenvalues.real if part == "real" else np.abs(modes.eigenvalues.imag)
     seen = set()
@@ -765,7 +766,7 @@ def animate_motion(
     3
     """
     if not (len(t) == len(phi) == len(delta)):
-        raise ValueError(
+        raise ArgumentError(
             f"len(t) = {len(t)}, len(phi) = {len(phi)}, len(delta) = {len(delta)}: must be equal"
         )
     from matplotlib.animation import FuncAnimation
@@ -849,7 +850,7 @@ def animation_html(anim: Animation, *, alt: str, **options: Any) -> str:
     with mpl.rc_context({"savefig.dpi": "figure"}):
         jshtml = anim.to_jshtml(**options)
     if not isinstance(alt, str) or len(alt.split()) < 3:
-        raise ValueError(f"alt = {alt!r}: say in words what the animation shows (at least three words)")
+        raise ArgumentError(f"alt = {alt!r}: say in words what the animation shows (at least three words)")
     html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", jshtml)
     html = re.sub(r"<img id=", f'<img alt="{html_text.escape(alt)}" id=', html, count=1)
     return re.sub(

@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike
 from scipy.signal import lsim
 
 from .design import bryson_weights, lqr_gains
+from .errors import ArgumentError, ArgumentTypeError
 from .model import STATE_NAMES, intermediate_quantities, state_matrices
 from .parameters import BenchmarkParameters, check_bicycle
 from .validation import MAX_SAMPLES, as_real_array, as_real_scalar, as_speeds, as_times, short_repr
@@ -123,7 +124,7 @@ def path_matrices(
 def _check_flag(value: object, name: str) -> bool:
     """A bool argument (``True``/``False``), or a TypeError naming it."""
     if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} = {short_repr(value)}: must be True or False")
+        raise ArgumentTypeError(f"{name} = {short_repr(value)}: must be True or False")
     return bool(value)
 
 
@@ -226,21 +227,23 @@ def simulate(
         or B.shape[1] == 0
         or K.shape != (B.shape[1], k)
     ):
-        raise ValueError(f"A, B, K have shapes {A.shape}, {B.shape}, {K.shape}: need (k, k), (k, m), (m, k)")
+        raise ArgumentError(
+            f"A, B, K have shapes {A.shape}, {B.shape}, {K.shape}: need (k, k), (k, m), (m, k)"
+        )
     t = as_times(t, "t", even=True)
     r = np.zeros((t.size, k)) if reference is None else as_real_array(reference, "reference")
     if r.shape != (t.size, k):
-        raise ValueError(f"reference has shape {r.shape}: need (len(t), k) = {(t.size, k)}")
+        raise ArgumentError(f"reference has shape {r.shape}: need (len(t), k) = {(t.size, k)}")
     x0 = np.zeros(k) if x0 is None else as_real_array(x0, "x0")
     if x0.shape != (k,):
-        raise ValueError(f"x0 has shape {x0.shape}: need ({k},), one value per state")
+        raise ArgumentError(f"x0 has shape {x0.shape}: need ({k},), one value per state")
     with np.errstate(all="ignore"):  # overflow is refused below
         _, _, x = lsim((A - B @ K, B @ K, np.eye(k), np.zeros((k, k))), r, t, X0=x0)
         x = np.asarray(x).reshape(t.size, k)
         u = -(x - r) @ K.T
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
         bad = int(np.argmax(~np.all(np.isfinite(x), axis=-1) | ~np.all(np.isfinite(u), axis=-1)))
-        raise ValueError(
+        raise ArgumentError(
             f"K, t: the states of the closed loop overflow by t = {t[bad]:.6g} s (the loop A - B K "
             "diverges too fast for the duration, or x0 or the reference is too large); nothing "
             "finite to return"
@@ -300,24 +303,30 @@ def path_lqr(
     ((2, 1, 6), -33.3333)
     """
     if maxima is not None and not isinstance(maxima, Mapping):
-        raise TypeError(f"maxima = {short_repr(maxima)}: must be a dict of state names to largest values")
+        raise ArgumentTypeError(
+            f"maxima = {short_repr(maxima)}: must be a dict of state names to largest values"
+        )
     bad = set(maxima or {}) - set(PATH_STATE_NAMES)
     if bad:
-        raise ValueError(f"maxima has keys {sorted(bad, key=str)!r}: not states of {PATH_STATE_NAMES}")
+        raise ArgumentError(f"maxima has keys {sorted(bad, key=str)!r}: not states of {PATH_STATE_NAMES}")
     m = {**MAXIMA, **(maxima or {})}
     for name, value in (maxima or {}).items():
         arr = np.asarray(value) if not isinstance(value, (str, bytes)) else np.asarray(None)
         if arr.dtype.kind not in "iuf" or arr.ndim != 0 or isinstance(value, (bool, np.bool_)):
-            raise TypeError(f"maxima[{name!r}] = {short_repr(value)}: must be a number [the state's unit]")
+            raise ArgumentTypeError(
+                f"maxima[{name!r}] = {short_repr(value)}: must be a number [the state's unit]"
+            )
         if not float(arr) > 0:  # nan fails too
-            raise ValueError(f"maxima[{name!r}] = {short_repr(value)}: must be positive (inf: not weighted)")
+            raise ArgumentError(
+                f"maxima[{name!r}] = {short_repr(value)}: must be positive (inf: not weighted)"
+            )
     torque_max = as_real_scalar(torque_max, "torque_max", positive=True)
     k = _n_states(_check_flag(lateral, "lateral"))
     A, B = path_matrices(p, v, lateral)
     speeds = np.asarray(as_speeds(v))
     what = "heading and the lateral position" if lateral else "heading"
     if np.any(speeds == 0):
-        raise ValueError(
+        raise ArgumentError(
             f"v = {short_repr(v)}: at v = 0 the {what} cannot be steered (the path is uncontrollable "
             "at rest), so no LQR exists; give nonzero speeds"
         )
@@ -326,7 +335,7 @@ def path_lqr(
         return lqr_gains(A, B[..., 1:], Q, bryson_weights(torque_max))
     except ValueError as error:
         bad_speeds = _failed_systems(str(error), speeds)
-        raise ValueError(
+        raise ArgumentError(
             f"v = {bad_speeds}: no stabilising LQR of the path model at this speed with these weights "
             f"(maxima, torque_max); {error}"
         ) from None
@@ -359,7 +368,7 @@ def _run(
     ``impulse`` [N m s]: ``x0 = impulse * B[:, 0]`` (see :func:`push_recovery`).
     """
     if np.ndim(v) != 0:
-        raise ValueError(f"v = {short_repr(v)}: a manoeuvre is simulated at one speed (a scalar)")
+        raise ArgumentError(f"v = {short_repr(v)}: a manoeuvre is simulated at one speed (a scalar)")
     A, B = path_matrices(p, v)
     impulse = as_real_scalar(impulse, "impulse")
     x0 = impulse * B[:, 0]
@@ -367,7 +376,7 @@ def _run(
         K = path_lqr(p, v, lateral)
     K = as_real_array(K, "K")
     if K.shape not in ((5,), (6,), (1, 5), (1, 6)):
-        raise ValueError(
+        raise ArgumentError(
             f"K has shape {K.shape}: the steer-torque gains are (1, 6) or (6,), or (1, 5) or (5,) "
             "without a gain on the lateral position"
         )
@@ -383,9 +392,9 @@ def _times(t_end: float, dt: float) -> np.ndarray:
     t_end = as_real_scalar(t_end, "t_end", positive=True)
     dt = as_real_scalar(dt, "dt", positive=True)
     if dt >= t_end:
-        raise ValueError(f"dt = {dt!r}: the time step must be smaller than t_end = {t_end!r} [s]")
+        raise ArgumentError(f"dt = {dt!r}: the time step must be smaller than t_end = {t_end!r} [s]")
     if t_end / dt >= MAX_SAMPLES:
-        raise ValueError(
+        raise ArgumentError(
             f"dt = {dt!r}, t_end = {t_end!r}: {t_end / dt:.3g} time steps, at most MAX_SAMPLES = "
             f"{MAX_SAMPLES}; take a larger dt"
         )

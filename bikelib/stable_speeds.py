@@ -22,6 +22,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError
 from .model import characteristic_polynomial, polynomial_of_matrices, state_matrices
 from .parameters import BenchmarkParameters, Bicycle
 from .validation import MAX_SPEED, as_real_array, as_speeds, check_model_range
@@ -413,7 +414,7 @@ def _values_1d(values: ArrayLike) -> np.ndarray:
     """The values of a swept parameter: real numbers, 1-D (the physical rules come with the batch)."""
     arr = as_real_array(values, "values", finite=False)
     if arr.ndim != 1:
-        raise ValueError(f"values has shape {arr.shape}: must be 1-D")
+        raise ArgumentError(f"values has shape {arr.shape}: must be 1-D")
     return arr
 
 

@@ -13,6 +13,7 @@ import types
 import sympy as sm
 
 from . import notation
+from .errors import ArgumentError
 from .model import QUANTITY_NAMES, Override, intermediate_quantities, matrix_entries
 from .parameters import (
     NONNEGATIVE_NAMES,
@@ -274,7 +275,7 @@ def exact_matrices(digits: int = 30) -> dict[str, sm.Matrix]:
     76.597345895732221519
     """
     if not (isinstance(digits, int) and digits >= 15):
-        raise ValueError(f"digits = {digits!r}: must be an integer >= 15")
+        raise ArgumentError(f"digits = {digits!r}: must be an integer >= 15")
     subs = exact_benchmark_values()
     return {k: m.xreplace(subs).evalf(digits) for k, m in symbolic_matrices().items()}
 
@@ -328,7 +329,7 @@ def is_zero_trig(expr: sm.Expr | float) -> bool:
     >>> is_zero_trig(sm.sqrt(x))
     Traceback (most recent call last):
     ...
-    ValueError: expr = sqrt(x): not a rational function of symbols and their sines and cosines
+    bikelib.errors.ArgumentError: expr = sqrt(x): not a rational function of symbols and their sines and cosines
     """
     expr = sm.sympify(expr)
     if expr == 0:
@@ -339,14 +340,14 @@ def is_zero_trig(expr: sm.Expr | float) -> bool:
     angles = sorted({f.args[0] for f in expr.atoms(sm.sin, sm.cos)}, key=sm.default_sort_key)
     bad = [a for a in angles if not isinstance(a, sm.Symbol)]
     if bad:
-        raise ValueError(f"expr has sines or cosines of {bad}: is_zero_trig needs those of symbols")
+        raise ArgumentError(f"expr has sines or cosines of {bad}: is_zero_trig needs those of symbols")
     pairs = [(sm.Dummy(f"s_{a}"), sm.Dummy(f"c_{a}")) for a in angles]
     polynomial = expr.xreplace(
         {f(a): v for a, pair in zip(angles, pairs) for f, v in zip((sm.sin, sm.cos), pair)}
     )
     numerator = sm.numer(sm.together(polynomial))
     if not numerator.is_polynomial(*numerator.free_symbols):
-        raise ValueError(f"expr = {expr}: not a rational function of symbols and their sines and cosines")
+        raise ArgumentError(f"expr = {expr}: not a rational function of symbols and their sines and cosines")
     remainder = sm.expand(numerator)
     for s, c in pairs:
         remainder = sm.rem(remainder, s**2 + c**2 - 1, s)
@@ -385,7 +386,7 @@ def is_symmetric(matrix: sm.Matrix) -> bool:
     (True, False)
     """
     if not matrix.is_square:
-        raise ValueError(f"matrix has shape {matrix.shape}: must be square")
+        raise ArgumentError(f"matrix has shape {matrix.shape}: must be square")
     subs = exact_benchmark_values()
     n = matrix.shape[0]
     for i in range(n):
@@ -466,7 +467,7 @@ def parameter_dependence(expr: sm.Expr, p: types.SimpleNamespace | None = None) 
     >>> parameter_dependence(sm.Symbol("v") * parameter_symbols().mB)
     Traceback (most recent call last):
     ...
-    ValueError: expr contains v: not parameter symbols
+    bikelib.errors.ArgumentError: expr contains v: not parameter symbols
     """
     p = parameter_symbols() if p is None else p
     name_of = {getattr(p, n): n for n in PARAMETER_NAMES}
@@ -474,7 +475,7 @@ def parameter_dependence(expr: sm.Expr, p: types.SimpleNamespace | None = None) 
     expr = sm.sympify(expr)
     strangers = sorted(map(str, expr.free_symbols - set(name_of)))
     if strangers:
-        raise ValueError(f"expr contains {', '.join(strangers)}: not parameter symbols")
+        raise ArgumentError(f"expr contains {', '.join(strangers)}: not parameter symbols")
     base = expr.xreplace(subs)
     found = set()
     for sym in expr.free_symbols:

@@ -41,6 +41,7 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError
 from .model import (
     Override,
     ParameterSource,
@@ -149,7 +150,7 @@ def _check_misprints(misprints: Iterable[str]) -> tuple[str, ...]:
     chosen = tuple(misprints)
     unknown = [m for m in chosen if m not in MISPRINTS]
     if unknown:
-        raise ValueError(f"misprints = {unknown!r}: unknown; expected some of {', '.join(MISPRINTS)}")
+        raise ArgumentError(f"misprints = {unknown!r}: unknown; expected some of {', '.join(MISPRINTS)}")
     return chosen
 
 

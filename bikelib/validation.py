@@ -16,6 +16,8 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import ArgumentError, ArgumentTypeError, ModelRangeError
+
 __all__ = [
     "MAX_SPEED",
     "MAX_SAMPLES",
@@ -78,30 +80,32 @@ def as_real_array(value: object, name: str, *, finite: bool = True) -> np.ndarra
     >>> as_real_array("5", "v")
     Traceback (most recent call last):
     ...
-    TypeError: v = '5': must be real numbers, not str
+    bikelib.errors.ArgumentTypeError: v = '5': must be real numbers, not str
     >>> as_real_array([0.0, float("nan")], "v")
     Traceback (most recent call last):
     ...
-    ValueError: v = [0.0, nan]: must be finite
+    bikelib.errors.ArgumentError: v = [0.0, nan]: must be finite
     >>> as_real_array([1.02, True], "w")
     Traceback (most recent call last):
     ...
-    TypeError: w = [1.02, True]: must be real numbers, not bool
+    bikelib.errors.ArgumentTypeError: w = [1.02, True]: must be real numbers, not bool
     """
     try:
         raw = np.asarray(value)
     except ValueError:  # a ragged nesting of sequences
-        raise ValueError(
+        raise ArgumentError(
             f"{name} = {short_repr(value)}: must be a number or a rectangular array of numbers"
         ) from None
     kind = raw.dtype.kind
     if kind == "b" or _holds_bool(value):
-        raise TypeError(f"{name} = {short_repr(value)}: must be real numbers, not bool")
+        raise ArgumentTypeError(f"{name} = {short_repr(value)}: must be real numbers, not bool")
     if kind not in "iuf":
-        raise TypeError(f"{name} = {short_repr(value)}: must be real numbers, not {type(value).__name__}")
+        raise ArgumentTypeError(
+            f"{name} = {short_repr(value)}: must be real numbers, not {type(value).__name__}"
+        )
     arr = raw.astype(float, copy=False)  # a list is read once
     if finite and not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} = {short_repr(value)}: must be finite")
+        raise ArgumentError(f"{name} = {short_repr(value)}: must be finite")
     return arr
 
 
@@ -135,13 +139,13 @@ def as_speeds(v: ArrayLike, name: str = "v") -> np.ndarray:
     >>> as_speeds([[1.0]])
     Traceback (most recent call last):
     ...
-    ValueError: v has shape (1, 1): must be a scalar or a 1-D array of speeds [m/s]
+    bikelib.errors.ArgumentError: v has shape (1, 1): must be a scalar or a 1-D array of speeds [m/s]
     """
     arr = as_real_array(v, name)
     if arr.ndim > 1:
-        raise ValueError(f"{name} has shape {arr.shape}: must be a scalar or a 1-D array of speeds [m/s]")
+        raise ArgumentError(f"{name} has shape {arr.shape}: must be a scalar or a 1-D array of speeds [m/s]")
     if arr.size and np.max(np.abs(arr)) > MAX_SPEED:
-        raise ValueError(
+        raise ArgumentError(
             f"{name} = {short_repr(v)}: speeds must lie within +-{MAX_SPEED:g} m/s "
             "(beyond it round-off swamps the model's smallest eigenvalue)"
         )
@@ -178,14 +182,18 @@ def check_speed_range(v_range: object, name: str = "v_range") -> tuple[float, fl
     >>> check_speed_range((5.0, 1.0))
     Traceback (most recent call last):
     ...
-    ValueError: v_range = (5.0, 1.0): need -1000 <= v_min < v_max <= 1000 m/s
+    bikelib.errors.ArgumentError: v_range = (5.0, 1.0): need -1000 <= v_min < v_max <= 1000 m/s
     """
     try:
         lo, hi = (float(x) for x in v_range)  # type: ignore[attr-defined]  # any object is tried
     except (TypeError, ValueError):
-        raise TypeError(f"{name} = {v_range!r}: must be a pair of speeds (v_min, v_max) [m/s]") from None
+        raise ArgumentTypeError(
+            f"{name} = {v_range!r}: must be a pair of speeds (v_min, v_max) [m/s]"
+        ) from None
     if not (np.isfinite(lo) and np.isfinite(hi) and -MAX_SPEED <= lo < hi <= MAX_SPEED):
-        raise ValueError(f"{name} = {v_range!r}: need -{MAX_SPEED:g} <= v_min < v_max <= {MAX_SPEED:g} m/s")
+        raise ArgumentError(
+            f"{name} = {v_range!r}: need -{MAX_SPEED:g} <= v_min < v_max <= {MAX_SPEED:g} m/s"
+        )
     return lo, hi
 
 
@@ -221,17 +229,17 @@ def as_real_scalar(value: object, name: str, *, positive: bool = False) -> float
     >>> as_real_scalar(0.0, "dt", positive=True)
     Traceback (most recent call last):
     ...
-    ValueError: dt = 0.0: must be positive
+    bikelib.errors.ArgumentError: dt = 0.0: must be positive
     >>> as_real_scalar([1.0, 2.0], "width")
     Traceback (most recent call last):
     ...
-    ValueError: width = [1.0, 2.0]: must be one number (a scalar)
+    bikelib.errors.ArgumentError: width = [1.0, 2.0]: must be one number (a scalar)
     """
     arr = as_real_array(value, name)
     if arr.ndim != 0:
-        raise ValueError(f"{name} = {short_repr(value)}: must be one number (a scalar)")
+        raise ArgumentError(f"{name} = {short_repr(value)}: must be one number (a scalar)")
     if positive and not arr > 0:
-        raise ValueError(f"{name} = {short_repr(value)}: must be positive")
+        raise ArgumentError(f"{name} = {short_repr(value)}: must be positive")
     return float(arr)
 
 
@@ -271,25 +279,25 @@ def as_times(t: ArrayLike, name: str = "t", *, from_zero: bool = False, even: bo
     >>> as_times([0.0, float("inf")])
     Traceback (most recent call last):
     ...
-    ValueError: t = [0.0, inf]: must be finite
+    bikelib.errors.ArgumentError: t = [0.0, inf]: must be finite
     >>> as_times([0.0, 1.0, 1.0])
     Traceback (most recent call last):
     ...
-    ValueError: t = [0.0, 1.0, 1.0]: times must increase strictly (at least two, a 1-D array) [s]
+    bikelib.errors.ArgumentError: t = [0.0, 1.0, 1.0]: times must increase strictly (at least two, a 1-D array) [s]
     """
     times = as_real_array(t, name)
     if times.ndim != 1 or times.size < 2 or np.any(np.diff(times) <= 0):
-        raise ValueError(
+        raise ArgumentError(
             f"{name} = {short_repr(t)}: times must increase strictly (at least two, a 1-D array) [s]"
         )
     if times.size > MAX_SAMPLES:
-        raise ValueError(f"{name} has {times.size} times: at most MAX_SAMPLES = {MAX_SAMPLES} per run")
+        raise ArgumentError(f"{name} has {times.size} times: at most MAX_SAMPLES = {MAX_SAMPLES} per run")
     if from_zero and times[0] != 0.0:
-        raise ValueError(f"{name} = {short_repr(t)}: the times must start at 0 [s]")
+        raise ArgumentError(f"{name} = {short_repr(t)}: the times must start at 0 [s]")
     if even:
         step = np.diff(times)
         if np.ptp(step) > 1e-6 * np.max(step):
-            raise ValueError(f"{name} = {short_repr(t)}: the times must be evenly spaced [s]")
+            raise ArgumentError(f"{name} = {short_repr(t)}: the times must be evenly spaced [s]")
     return times
 
 
@@ -351,7 +359,7 @@ def check_model_range(p: HasParameters, ok: ArrayLike, problem: str, name: str =
 
     Raises
     ------
-    ValueError
+    bikelib.errors.ModelRangeError
         Naming the argument (with the index of the first bad bicycle of a
         batch) and the parameters that are most orders of magnitude from 1
         (in SI units).
@@ -363,7 +371,7 @@ def check_model_range(p: HasParameters, ok: ArrayLike, problem: str, name: str =
     >>> check_model_range(benchmark().replace(mB=1e300), False, "the model's matrices overflow")
     Traceback (most recent call last):
     ...
-    ValueError: p: the model's matrices overflow for this bicycle, whose most extreme parameter is mB = 1e+300 (SI units); check the values and their units
+    bikelib.errors.ModelRangeError: p: the model's matrices overflow for this bicycle, whose most extreme parameter is mB = 1e+300 (SI units); check the values and their units
     """
     ok = np.asarray(ok, dtype=bool)
     if ok.all():
@@ -379,7 +387,7 @@ def check_model_range(p: HasParameters, ok: ArrayLike, problem: str, name: str =
     listed = ", ".join(f"{k} = {shown[k]:.6g}" for k in extreme)
     which = "parameters are" if len(extreme) > 1 else "parameter is"
     where = f"[{', '.join(map(str, index))}]" if ok.ndim else ""
-    raise ValueError(
+    raise ModelRangeError(
         f"{name}{where}: {problem} for this bicycle, whose most extreme {which} {listed} (SI units); "
         "check the values and their units"
     )

@@ -26,6 +26,14 @@ def layout_table() -> dict[str, set[str] | None]:
     table: dict[str, set[str] | None] = {}
     for _, module, imports in re.findall(r"^\| (.+?) \| `(\w+)` \| (.+?) \|$", section, re.M):
         table[module] = None if "anything" in imports else set(re.findall(r"`(\w+)`", imports))
+    everywhere = [
+        m
+        for m, imports in re.findall(r"^\| .+? \| `(\w+)` \| (.+?) \|$", section, re.M)
+        if "every module" in imports
+    ]
+    for module, allowed in table.items():
+        if allowed is not None and module not in everywhere:
+            allowed.update(everywhere)
     return table
 
 
@@ -98,9 +106,9 @@ def test_no_module_imports_a_private_name_of_another():
 
 
 def test_the_import_walk_sees_relative_and_lazy_imports():
-    assert imported_modules("stable_speeds") == {"model", "parameters", "validation"}
+    assert imported_modules("stable_speeds") == {"errors", "model", "parameters", "validation"}
     assert "plotting" in imported_modules("javascript")  # imported inside a function
-    assert imported_modules("exercises") == set()  # feedback from encoded answers: no model needed
+    assert imported_modules("exercises") == {"errors"}  # feedback from encoded answers: no model needed
 
 
 def test_lint_ignores_the_copies_that_ordinary_work_leaves(tmp_path):

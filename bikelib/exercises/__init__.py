@@ -41,6 +41,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..errors import ArgumentError, ArgumentTypeError
+
 __all__ = ["check", "Feedback", "labels", "encode_answer", "check_answer_rules", "ANSWERS_FILE"]
 
 #: The file of this package that holds the encoded answers (see :func:`encode_answer`).
@@ -149,14 +151,14 @@ def check_answer_rules(label: str, rtol: float, atol: float, hint: str) -> None:
     >>> check_answer_rules("weave", 1e-3, 0.0, "h")
     Traceback (most recent call last):
     ...
-    ValueError: label = 'weave': exercise labels start with 'ex-'
+    bikelib.errors.ArgumentError: label = 'weave': exercise labels start with 'ex-'
     """
     if not isinstance(label, str) or not label.startswith("ex-"):
-        raise ValueError(f"label = {_shown(label)}: exercise labels start with 'ex-'")
+        raise ArgumentError(f"label = {_shown(label)}: exercise labels start with 'ex-'")
     if not (rtol >= 0 and atol >= 0) or (rtol == 0 and atol == 0):
-        raise ValueError(f"rtol = {rtol!r}, atol = {atol!r}: need rtol >= 0, atol >= 0, not both 0")
+        raise ArgumentError(f"rtol = {rtol!r}, atol = {atol!r}: need rtol >= 0, atol >= 0, not both 0")
     if not isinstance(hint, str) or not hint.strip():
-        raise ValueError(f"hint = {_shown(hint)}: a wrong answer needs a hint (a non-empty string)")
+        raise ArgumentError(f"hint = {_shown(hint)}: a wrong answer needs a hint (a non-empty string)")
 
 
 def encode_answer(
@@ -204,7 +206,7 @@ def encode_answer(
     >>> encode_answer("ex-demo", 0.0, rtol=1e-3, hint="h")
     Traceback (most recent call last):
     ...
-    ValueError: value = 0.0: number 0 of ex-demo has a tolerance of 0; an answer that can be 0 needs atol > 0
+    bikelib.errors.ArgumentError: value = 0.0: number 0 of ex-demo has a tolerance of 0; an answer that can be 0 needs atol > 0
     """
     check_answer_rules(label, rtol, atol, hint)
     values = np.asarray(value)
@@ -215,9 +217,9 @@ def encode_answer(
     for position, (x, modulus) in enumerate(zip(_parts(values), moduli)):
         tolerance = atol + rtol * float(modulus)
         if not math.isfinite(x):
-            raise ValueError(f"value = {value!r}: number {position} of {label} is not finite")
+            raise ArgumentError(f"value = {value!r}: number {position} of {label} is not finite")
         if tolerance <= 0:
-            raise ValueError(
+            raise ArgumentError(
                 f"value = {value!r}: number {position} of {label} has a tolerance of 0; "
                 "an answer that can be 0 needs atol > 0"
             )
@@ -273,15 +275,17 @@ def _shown(value: object) -> str:
 def _as_numbers(value: ArrayLike, label: str, kind: str) -> np.ndarray:
     """``value`` as a plain array of ``kind`` (``"float"`` or ``"complex"``), or an error."""
     if isinstance(value, (str, bytes, bool, np.bool_)):
-        raise TypeError(f"value = {_shown(value)}: the answer to {label} is a number or an array of numbers")
+        raise ArgumentTypeError(
+            f"value = {_shown(value)}: the answer to {label} is a number or an array of numbers"
+        )
     try:
         numbers = np.array(value, dtype=complex)
     except (TypeError, ValueError, OverflowError):
-        raise TypeError(
+        raise ArgumentTypeError(
             f"value = {_shown(value)}: the answer to {label} is a number or an array of numbers"
         ) from None
     if kind == "float" and np.any(numbers.imag != 0):
-        raise ValueError(
+        raise ArgumentError(
             f"value = {_shown(value)}: the answer to {label} is real; give a real number, not a complex one"
         )
     return numbers.real.astype(float) if kind == "float" else numbers
@@ -341,20 +345,20 @@ def check(label: str, value: ArrayLike, *, table: Mapping[str, Any] | None = Non
     >>> check("ex-no-such-exercise", 1.0)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: label = 'ex-no-such-exercise': no such exercise; known: ...
+    bikelib.errors.ArgumentError: label = 'ex-no-such-exercise': no such exercise; known: ...
     """
     if not isinstance(label, str):
-        raise TypeError(
+        raise ArgumentTypeError(
             f"label = {_shown(label)}: must be an exercise label (a str such as 'ex-weave-period')"
         )
     entries = _table() if table is None else table
     if label not in entries:
-        raise ValueError(f"label = {_shown(label)}: no such exercise; known: {', '.join(sorted(entries))}")
+        raise ArgumentError(f"label = {_shown(label)}: no such exercise; known: {', '.join(sorted(entries))}")
     entry = entries[label]
     given = _as_numbers(value, label, entry["kind"])
     shape = tuple(entry["shape"])
     if given.shape != shape:
-        raise ValueError(f"value has shape {given.shape}: the answer to {label} has shape {shape}")
+        raise ArgumentError(f"value has shape {given.shape}: the answer to {label} has shape {shape}")
     ok = _matches(label, given, entry["numbers"])
     shown = _fmt(given, entry["unit"])
     if ok:
