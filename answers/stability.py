@@ -172,10 +172,7 @@ def front_wheel_for_weave_speed(target: float = 5.0) -> float:
     >>> 0 < front_wheel_for_weave_speed() < benchmark().IFyy
     True
     """
-    p = benchmark()
-    return float(
-        brentq(lambda i: stable_range_sweep(p, "IFyy", [i])[0][0] - target, 0.05, p.IFyy, xtol=1e-14)
-    )
+    return parameter_for_weave_speed("IFyy", target, (0.05, benchmark().IFyy), xtol=1e-14)
 
 
 # -- mode shapes and the motion after a push ---------------------------------------------
@@ -304,10 +301,32 @@ def mass_for_weave_speed(target: float = 5.0) -> float:
     >>> 30.0 < mass_for_weave_speed() < 300.0
     True
     """
+    return parameter_for_weave_speed("mB", target, (30.0, 300.0), xtol=1e-12)
+
+
+def parameter_for_weave_speed(name: str, target: float, bracket: tuple[float, float], xtol: float) -> float:
+    """The value of the benchmark's parameter ``name`` within ``bracket`` whose weave speed is ``target``.
+
+    Parameters
+    ----------
+    name
+        A benchmark parameter (``"mB"``, ``"IFyy"``, ...).
+    target
+        The weave speed asked for [m/s].
+    bracket
+        Two values of the parameter between which the weave speed crosses ``target``.
+    xtol
+        The absolute tolerance of the root (in the parameter's unit).
+
+    Examples
+    --------
+    >>> from bikelib.stable_speeds import stable_range_sweep
+    >>> m = parameter_for_weave_speed("mB", 5.0, (30.0, 300.0), 1e-9)
+    >>> round(float(stable_range_sweep(benchmark(), "mB", [m])[0][0]), 6)
+    5.0
+    """
     p = benchmark()
-    return float(
-        brentq(lambda m: float(stable_range_batch(p.replace(mB=m))[0]) - target, 30.0, 300.0, xtol=1e-12)
-    )
+    return float(brentq(lambda x: stable_range_sweep(p, name, [x])[0][0] - target, *bracket, xtol=xtol))
 
 
 @answer(

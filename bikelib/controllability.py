@@ -342,13 +342,12 @@ def uncontrollable_speeds(
     >>> uncontrollable_speeds(bikelib.benchmark(), "T_delta").round(9).tolist()
     [0.025077854, 1.411024357]
     """
-    names = _names(inputs, INPUT_NAMES, "inputs")
 
-    def determinant(name: str) -> Callable[[np.ndarray], np.ndarray]:
-        return lambda v: np.linalg.det(controllability_matrices(p, v, name))
+    def pair(v: np.ndarray, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
+        A, B = state_matrices(p, v)
+        return A, input_matrix(B, names)
 
-    single = [_rank_loss_speeds(determinant(n), v_range, 12) for n in names]
-    return _common_speeds(single, lambda v: pbh_lost_mode(p, v, names)[1])
+    return _lost_rank_speeds(pair, _names(inputs, INPUT_NAMES, "inputs"), v_range)
 
 
 def unobservable_speeds(
@@ -384,18 +383,30 @@ def unobservable_speeds(
     >>> unobservable_speeds(bikelib.benchmark(), ["delta", "phi_dot"]).tolist()
     []
     """
-    names = _names(sensors, STATE_NAMES, "sensors")
 
-    def determinant(name: str) -> Callable[[np.ndarray], np.ndarray]:
-        return lambda v: np.linalg.det(observability_matrices(p, v, name))
-
-    single = [_rank_loss_speeds(determinant(n), v_range, 12) for n in names]
-
-    def residual(v: np.ndarray) -> np.ndarray:
+    def dual(v: np.ndarray, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
+        """Observability of (A, C) is controllability of the dual pair (A^T, C^T)."""
         A, _ = state_matrices(p, v)
-        return _pbh(np.swapaxes(A, -1, -2), output_matrix(names).T)[1]
+        return np.swapaxes(A, -1, -2), output_matrix(names).T
 
-    return _common_speeds(single, residual)
+    return _lost_rank_speeds(dual, _names(sensors, STATE_NAMES, "sensors"), v_range)
+
+
+def _lost_rank_speeds(
+    pair: Callable[[np.ndarray, list[str]], tuple[np.ndarray, np.ndarray]],
+    names: list[str],
+    v_range: tuple[float, float],
+) -> np.ndarray:
+    """The speeds where the pair ``(A, B) = pair(v, names)`` is not controllable.
+
+    Per name the roots of ``det [B, AB, A^2B, A^3B]`` (degree at most 12 in ``v``); for several names,
+    the speeds common to all, kept where the PBH test confirms them.
+    """
+    single = [
+        _rank_loss_speeds(lambda v, n=name: np.linalg.det(_krylov(*pair(v, [n]))), v_range, 12)
+        for name in names
+    ]
+    return _common_speeds(single, lambda v: _pbh(*pair(v, names))[1])
 
 
 def _common_speeds(single: list[np.ndarray], pbh_residual: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:

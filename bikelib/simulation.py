@@ -401,6 +401,39 @@ def _times(t_end: float, dt: float) -> np.ndarray:
     return np.arange(0.0, t_end + dt / 2, dt)
 
 
+#: When a manoeuvre's reference starts to change [s] (the bicycle rides straight before).
+MANOEUVRE_START = 1.0
+
+
+def _manoeuvre(
+    p: BenchmarkParameters,
+    v: float,
+    K: ArrayLike | None,
+    t_end: float,
+    dt: float,
+    lateral: bool,
+    state: int = _Y,
+    change: float = 0.0,
+    duration: float = 1.0,
+    impulse: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``t, x, u`` and the reference of ``state``: a :func:`smooth_step` by ``change`` over ``duration``.
+
+    The reference starts to change at :data:`MANOEUVRE_START`; ``t_end`` must leave it time to end.
+    """
+    t = _times(t_end, dt)
+    duration = as_real_scalar(duration, "duration", positive=True)
+    if change != 0.0 and MANOEUVRE_START + duration > t[-1]:
+        raise ArgumentError(
+            f"t_end = {t_end!r}: the manoeuvre ends at {MANOEUVRE_START:g} + duration = "
+            f"{MANOEUVRE_START + duration:g} s, after the simulation; take t_end >= {MANOEUVRE_START + duration:g}"
+        )
+    r = np.zeros((t.size, len(PATH_STATE_NAMES)))
+    r[:, state] = change * smooth_step(t, MANOEUVRE_START, duration)
+    x, u = _run(p, v, K, t, lateral, impulse=impulse, reference=r)
+    return t, x, u, r[:, state]
+
+
 def lane_change(
     p: BenchmarkParameters,
     v: float,
@@ -458,11 +491,7 @@ def lane_change(
     >>> round(float(x[-1, PATH_STATE["y"]]), 2), bool(x[:, PATH_STATE["delta"]].min() < 0)
     (3.0, True)
     """
-    t = _times(t_end, dt)
-    r = np.zeros((t.size, len(PATH_STATE_NAMES)))
-    r[:, _Y] = as_real_scalar(width, "width") * smooth_step(t, 1.0, duration)
-    x, u = _run(p, v, K, t, True, reference=r)
-    return t, x, u, r[:, _Y]
+    return _manoeuvre(p, v, K, t_end, dt, True, _Y, as_real_scalar(width, "width"), duration)
 
 
 def turn(
@@ -508,11 +537,7 @@ def turn(
     >>> round(float(np.degrees(x[-1, PATH_STATE["psi"]])), 2)
     20.0
     """
-    t = _times(t_end, dt)
-    r = np.zeros((t.size, len(PATH_STATE_NAMES)))
-    r[:, _PSI] = as_real_scalar(heading, "heading") * smooth_step(t, 1.0, duration)
-    x, u = _run(p, v, K, t, False, reference=r)
-    return t, x, u, r[:, _PSI]
+    return _manoeuvre(p, v, K, t_end, dt, False, _PSI, as_real_scalar(heading, "heading"), duration)
 
 
 def push_recovery(
@@ -557,6 +582,5 @@ def push_recovery(
     >>> bool(np.all(np.abs(x[-1]) < 1e-2))
     True
     """
-    t = _times(t_end, dt)
-    x, u = _run(p, v, K, t, True, impulse=impulse)
+    t, x, u, _ = _manoeuvre(p, v, K, t_end, dt, True, impulse=impulse)
     return t, x, u

@@ -122,6 +122,27 @@ INSPECT = """() => {
 }"""
 
 
+#: What the wait for Run All needs of each cell, read without layout (no innerText, no offsetHeight):
+#: polled every half second while the kernel runs, it must not take the kernel's processor.
+PROGRESS = """() => {
+  const cells = [...document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook .jp-Cell')];
+  return cells.map(c => {
+    const md = c.classList.contains('jp-MarkdownCell');
+    const prompts = [...c.querySelectorAll('.jp-InputPrompt')].map(e => e.textContent);
+    return {
+      markdown: md,
+      collapsed: !!c.querySelector('.jp-InputPlaceholder'),
+      busy: prompts.some(t => t.includes('*')),
+      prompted: prompts.some(t => /\\[(\\d+|\\*)\\]/.test(t)),
+      executed: md || !c.querySelector('.jp-InputArea-prompt') || prompts.some(t => /\\[\\d+\\]/.test(t)),
+      errors: [...c.querySelectorAll('.jp-OutputArea-output')]
+        .filter(o => o.dataset.mimeType === 'application/vnd.jupyter.stderr' || o.querySelector('.jp-RenderedText[data-mime-type="application/vnd.jupyter.stderr"]'))
+        .map(o => o.textContent).filter(t => /Error|Traceback/.test(t)),
+    };
+  });
+}"""
+
+
 @dataclass
 class LabRun:
     """What one notebook showed after Run All."""
@@ -257,7 +278,7 @@ def run_all(browser, url: str, name: str, shot: Path, run_cells: bool = True) ->
         started = time.monotonic()
         deadline, quiet = started + RUN_TIMEOUT_S, 0
         while True:
-            cells = page.evaluate(INSPECT)
+            cells = page.evaluate(PROGRESS)
             idle = page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']").count() > 0
             code = [c for c in cells if not c["markdown"] and not c["collapsed"]]
             if idle and time.monotonic() - started > RETRY_AFTER_S and not any(c["busy"] for c in cells):
