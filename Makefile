@@ -111,8 +111,8 @@ bench: $(STAMP)
 clean:
 	rm -rf _build
 
-# The student edition: a copy of the sources without solutions in
-# _build/student-src, built like the book and searched for leaked solutions.
+# The student edition: the book's build (reusing the executions of make book) written again
+# without solutions into _build/student/_build/html, and searched for leaked solutions.
 student: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/python scripts/student_edition.py
 

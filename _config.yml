@@ -63,6 +63,9 @@ sphinx:
     # book/_ext/pdf_edition.py: the PDF numbers exercises as the site does, and its references
     # to the API (summaries only on paper) read as code
     pdf_edition: book/_ext
+    # book/_ext/student_edition.py: with student_edition true (make student), the pages are
+    # written without their solutions, from this build's executions
+    student_edition: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon

@@ -402,10 +402,11 @@ def _lost_rank_speeds(
     Per name the roots of ``det [B, AB, A^2B, A^3B]`` (degree at most 12 in ``v``); for several names,
     the speeds common to all, kept where the PBH test confirms them.
     """
-    single = [
-        _rank_loss_speeds(lambda v, n=name: np.linalg.det(_krylov(*pair(v, [n]))), v_range, 12)
-        for name in names
-    ]
+
+    def determinant(name: str) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda v: np.linalg.det(_krylov(*pair(v, [name])))
+
+    single = [_rank_loss_speeds(determinant(name), v_range, 12) for name in names]
     return _common_speeds(single, lambda v: _pbh(*pair(v, names))[1])
 
 

@@ -1,17 +1,18 @@
-"""Write and build the student edition of the book: the book without its solutions.
+"""Build the student edition of the book: the book without its solutions.
 
-A copy of the sources loses the notebook cells tagged ``solution`` (nbconvert's
-``TagRemovePreprocessor``; a lint, run first, names every cell of a solution left
-untagged) and every ``{solution}`` or ``{solution-start}`` ... ``{solution-end}``
-of the Markdown (found by markdown-it-py). Only changed files of the copy are
-written, so a rebuild reads and executes only changed pages. It is built by the
-book's command, with sphinx-exercise's ``hide_solutions`` as a second safeguard;
-then its pages, ``_sources`` and notebooks are searched for every distinctive
+The book's own build writes the student edition: with the configuration value
+``student_edition`` true, ``book/_ext/student_edition.py`` drops every sphinx-exercise
+solution and every notebook cell tagged ``solution`` (a lint, run first, names every cell
+of a solution left untagged) from each page as it is written, and the search index with
+them. Given a copy of the ``.doctrees`` of ``make book``, Sphinx reads (executes) nothing
+again: only pages whose sources changed since. The pages' ``_sources`` and the download's
+notebooks are then replaced by the sources without solutions (nbconvert's
+``TagRemovePreprocessor``, and markdown-it-py for the ``{solution}`` directives of the
+Markdown). Last, the pages, ``_sources`` and notebooks are searched for every distinctive
 line of every solution of the full book, and a line found fails the command.
 
-    python scripts/student_edition.py            # write, build, verify (make student)
-    python scripts/student_edition.py --no-build # only write the stripped copy
-    python scripts/student_edition.py --check    # only lint the solution tags
+    python scripts/student_edition.py          # build and verify (make student)
+    python scripts/student_edition.py --check  # only lint the solution tags
 """
 
 import argparse
@@ -19,10 +20,11 @@ import copy
 import html
 import os
 import re
+import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
-from types import SimpleNamespace
 
 import nbformat
 import yaml
@@ -38,7 +40,9 @@ TAG = "solution"
 NOT_BOOK = frozenset(
     "_build bikelib bikelib.egg-info tests benchmarks scripts assignments __pycache__ node_modules".split()
 )
-DEFAULT_COPY, DEFAULT_OUT = ROOT / "_build" / "student-src", ROOT / "_build" / "student"
+DEFAULT_OUT = ROOT / "_build" / "student"
+#: The download of the site (book/_ext/site_download.py), whose notebooks lose their solutions too.
+DOWNLOAD = "bicycle-book-notebooks.zip"
 _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)
 _DIRECTIVE = re.compile(r"\{([\w:.-]+)\}\s*(\S*)")
 _SKIP = re.compile(r"^\s*(`{3,}|~{3,}|:{3,}|:[\w-]+:)")  # fences and directive options
@@ -136,45 +140,54 @@ def toc_documents(src: Path = ROOT) -> list[Path]:
     return [docs[0] for docs in found if docs]
 
 
-def student_version(path: Path, config: bool = False) -> tuple[bytes, list[str]]:
-    """The student edition of one source file (``config``: the book's ``_config.yml``), and its solutions."""
+def student_version(path: Path) -> tuple[bytes, list[str]]:
+    """The student edition of one source file (a notebook or a MyST page), and its solutions."""
     if path.suffix == ".ipynb":
         nb, removed = strip_notebook(nbformat.read(path, as_version=4))
         return nbformat.writes(nb).encode("utf-8") + b"\n", removed
     if path.suffix == ".md":
         text, removed = strip_markdown(path.read_text(encoding="utf-8"))
         return text.encode("utf-8"), removed
-    if config:  # its title names the edition; sphinx-exercise hides any solution left
-        conf = yaml.safe_load(path.read_text(encoding="utf-8"))
-        conf["title"] = f"{conf.get('title', 'Book')} (student edition)"
-        conf.setdefault("sphinx", {}).setdefault("config", {})["hide_solutions"] = True
-        return yaml.safe_dump(conf, sort_keys=False, allow_unicode=True).encode("utf-8"), []
     return path.read_bytes(), []
 
 
-def write_student_sources(src: Path = ROOT, dest: Path = DEFAULT_COPY) -> SimpleNamespace:
-    """Write the student sources of the book at ``src`` into ``dest`` (outside them) where they changed.
+def student_config(src: Path, out: Path) -> Path:
+    """``out/_config.yml``: the book's configuration with ``student_edition`` on and the title
+    naming the edition; its paths stay relative to the book's sources ``src`` (but the local
+    extensions' folders, which become absolute)."""
+    conf = yaml.safe_load((Path(src) / "_config.yml").read_text(encoding="utf-8"))
+    conf["title"] = f"{conf.get('title', 'Book')} (student edition)"
+    conf.setdefault("sphinx", {}).setdefault("config", {})["student_edition"] = True
+    # Jupyter Book finds local extensions from the configuration file's folder, not the sources'
+    local = conf["sphinx"].get("local_extensions") or {}
+    conf["sphinx"]["local_extensions"] = {name: str((Path(src) / d).resolve()) for name, d in local.items()}
+    path = Path(out) / "_config.yml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(conf, sort_keys=False, allow_unicode=True), encoding="utf-8")
+    return path
 
-    Deletes the files of ``dest`` (not ``_build``) that are no longer sources; returns the paths
-    ``written`` and ``deleted``, and ``removed`` (``{path: [solution sources dropped]}``).
-    """
-    src, dest = Path(src).resolve(), Path(dest).resolve()
-    if dest == src or (dest.is_relative_to(src) and dest.relative_to(src).parts[0] not in NOT_BOOK):
-        raise ValueError(f"dest = {str(dest)!r}: must lie outside the book's sources (e.g. in _build/)")
-    edition, wanted = SimpleNamespace(written=[], deleted=[], removed={}), set()
-    for rel in book_files(src):
-        data, removed = student_version(src / rel, rel == Path("_config.yml"))
-        edition.removed.update({str(rel): removed} if removed else {})
-        wanted.add(target := dest / rel)
-        if not target.exists() or target.read_bytes() != data:
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.write_bytes(data)
-            edition.written.append(str(rel))
-    for path in sorted(dest.rglob("*")):
-        if path.is_file() and path.relative_to(dest).parts[0] != "_build" and path not in wanted:
-            path.unlink()
-            edition.deleted.append(str(path.relative_to(dest)))
-    return edition
+
+def strip_site(src: Path, html_dir: Path) -> list[str]:
+    """Replace the notebooks and pages of ``html_dir/_sources`` and of its download (the zip) by their
+    student versions (of the sources ``src``); return what was replaced."""
+    replaced, sources = [], Path(html_dir) / "_sources"
+    for page in sorted(p for p in sources.rglob("*") if p.is_file()):
+        rel = page.relative_to(sources)
+        source = Path(src) / (rel.with_suffix("") if rel.suffix == ".txt" else rel)
+        if source.suffix in (".ipynb", ".md") and source.is_file():
+            page.write_bytes(student_version(source)[0])
+            replaced.append(str(page.relative_to(html_dir)))
+    download = Path(html_dir) / DOWNLOAD
+    if download.is_file():
+        with zipfile.ZipFile(download) as archive:
+            entries = [(info, archive.read(info)) for info in archive.infolist()]
+        with zipfile.ZipFile(download, "w", zipfile.ZIP_DEFLATED) as archive:
+            for info, data in entries:
+                if info.filename.endswith(".ipynb") and (Path(src) / info.filename).is_file():
+                    data = student_version(Path(src) / info.filename)[0]
+                    replaced.append(f"{DOWNLOAD}:{info.filename}")
+                archive.writestr(info, data)
+    return replaced
 
 
 def lint_book(src: Path = ROOT) -> list[str]:
@@ -243,40 +256,53 @@ def verify(src: Path = ROOT, out: Path = DEFAULT_OUT) -> dict[str, list[str]]:
     return leaks | ({"<a rendered solution admonition>": shown} if shown else {})
 
 
-def build(copy_dir: Path = DEFAULT_COPY, out: Path = DEFAULT_OUT) -> int:
-    """Build a book with the book's command (``jupyter-book build -W -n --keep-going``); its exit status."""
+def build(
+    src: Path = ROOT, out: Path = DEFAULT_OUT, *, student: bool = True, reuse: Path | None = None
+) -> int:
+    """Build the book at ``src`` into ``out/_build/html`` with the book's command (``jupyter-book build
+    -W -n --keep-going``); its exit status.
+
+    ``student``: as the student edition (:func:`student_config`). ``reuse``: the ``.doctrees`` of a
+    build of the same sources, copied first, so that nothing is read or executed again but what
+    changed since (by default the book's own, ``src/_build/.doctrees``).
+    """
+    src, out = Path(src), Path(out)
+    reuse = src / "_build" / ".doctrees" if reuse is None else Path(reuse)
+    doctrees = out / "_build" / ".doctrees"
+    if student and (reuse / "environment.pickle").is_file():
+        shutil.rmtree(doctrees, ignore_errors=True)
+        shutil.copytree(reuse, doctrees)
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
-    command = ["jupyter-book", "build", str(copy_dir), "-W", "-n", "--keep-going", "--path-output", str(out)]
+    command = ["jupyter-book", "build", str(src), "-W", "-n", "--keep-going", "--path-output", str(out)]
+    if student:
+        command += ["--config", str(student_config(src, out))]
     return subprocess.run(command, env=env).returncode  # the jupyter-book of this Python's environment
 
 
 def main(argv: list[str] | None = None) -> int:
     """The command line; returns the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    for flag, default, text in [
-        ("--src", ROOT, "the book's sources (default: the repository)"),
-        ("--copy", DEFAULT_COPY, "where to write the student sources"),
-        ("--out", DEFAULT_OUT, "build output (HTML in OUT/_build/html)"),
-    ]:
-        parser.add_argument(flag, type=Path, default=default, help=text)
-    parser.add_argument("--no-build", action="store_true", help="only write the stripped copy")
+    parser.add_argument("--src", type=Path, default=ROOT, help="the book's sources (default: the repository)")
+    parser.add_argument(
+        "--out", type=Path, default=DEFAULT_OUT, help="build output (HTML in OUT/_build/html)"
+    )
+    parser.add_argument(
+        "--reuse",
+        type=Path,
+        default=None,
+        help="the .doctrees of the book's build (default: SRC/_build/.doctrees)",
+    )
     parser.add_argument("--check", action="store_true", help="only lint the solution tags")
     args = parser.parse_args(argv)
     if problems := lint_book(args.src):
         print("\n".join(f"solution convention: {problem}" for problem in problems), file=sys.stderr)
     if args.check or problems:
         return int(bool(problems))
-    edition = write_student_sources(args.src, args.copy)
-    pieces, files = sum(map(len, edition.removed.values())), len(edition.removed)
-    print(
-        f"student sources in {args.copy}: {pieces} solution piece(s) removed from {files} file(s); ", end=""
-    )
-    print(f"{len(edition.written)} written, {len(edition.deleted)} stale deleted")
-    if args.no_build:
-        return 0
-    if status := build(args.copy, args.out):
-        print(f"student edition: the build of {args.copy} failed (exit status {status})", file=sys.stderr)
+    if status := build(args.src, args.out, reuse=args.reuse):
+        print(f"student edition: the build of {args.src} failed (exit status {status})", file=sys.stderr)
         return status
+    replaced = strip_site(args.src, Path(args.out) / "_build" / "html")
+    print(f"student edition: {len(replaced)} source(s) of the site replaced by their student versions")
     for frag, where in (leaks := verify(args.src, args.out)).items():
         print(f"LEAK: the solution line {frag!r} is in {', '.join(where)}", file=sys.stderr)
     if not leaks:

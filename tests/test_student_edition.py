@@ -2,18 +2,19 @@
 
 The fast tests check the stripping and the lint on small texts and notebooks.
 The build tests build a tiny fixture book twice (full, then student) as a
-positive control of the leak search, and then build the student edition of
-the real book and search its pages, page sources and downloadable notebooks
-for every distinctive line of every solution of the full book. The book
-executes its notebooks inline, so the real build executes every notebook
-whose copy changed (``_build/student`` unless ``STUDENT_EDITION_OUT`` says
-otherwise; an unchanged copy is not read, nor executed, again).
+positive control of the leak search (the student build from the full build's
+doctrees, executing nothing), and then build the student edition of the real
+book and search its pages, page sources and downloadable notebooks for every
+distinctive line of every solution of the full book. It reuses the
+executions of ``make book`` (``_build/.doctrees``), into ``_build/student``
+unless ``STUDENT_EDITION_OUT`` says otherwise.
 """
 
 import html
 import os
 import re
 import shutil
+import zipfile
 from pathlib import Path
 
 import nbformat
@@ -121,8 +122,8 @@ def test_a_forgotten_tag_stops_the_command_before_anything_is_written(tmp_path, 
     del nb.cells[5].metadata["tags"]  # the code cell of the gated solution
     nbformat.write(nb, book / "exercises.ipynb")
     assert se.main(["--src", str(book), "--check"]) == 1
-    assert se.main(["--src", str(book), "--copy", str(tmp_path / "copy"), "--no-build"]) == 1
-    assert not (tmp_path / "copy").exists()
+    assert se.main(["--src", str(book), "--out", str(tmp_path / "out")]) == 1
+    assert not (tmp_path / "out").exists()
     err = capsys.readouterr().err
     assert "exercises.ipynb: cell 5 is part of a solution but is not tagged 'solution'" in err
     assert se.main(["--src", str(FIXTURE), "--check"]) == 0
@@ -154,28 +155,36 @@ def test_the_toc_walk_includes_the_root_and_sections(tmp_path):
     assert se.toc_documents(tmp_path) == [Path("index.md"), Path("a.md"), Path("a/b.ipynb")]
 
 
-def test_student_sources_are_written_only_when_changed(tmp_path):
-    dest = tmp_path / "copy"
-    first = se.write_student_sources(FIXTURE, dest)
-    assert sorted(first.written) == ["_config.yml", "_toc.yml", "exercises.ipynb", "intro.md"]
-    assert sorted(first.removed) == ["exercises.ipynb", "intro.md"]
-    config = yaml.safe_load((dest / "_config.yml").read_text())
+def test_the_student_config_turns_the_edition_on_and_names_it(tmp_path):
+    config = yaml.safe_load(se.student_config(FIXTURE, tmp_path).read_text())
     assert config["title"] == "Fixture book (student edition)"
-    assert config["sphinx"]["config"] == {"nb_execution_raise_on_error": True, "hide_solutions": True}
-    (dest / "stale.md").write_text("left over")
-    second = se.write_student_sources(FIXTURE, dest)
-    assert second.written == [] and second.deleted == ["stale.md"]
-    nb = nbformat.read(dest / "exercises.ipynb", as_version=4)
-    assert not [c for c in nb.cells if "solution" in c.metadata.get("tags", [])]
-    assert "Exercises after the solution remain visible" in nb.cells[-1].source
-    intro = (dest / "intro.md").read_text()
+    assert config["sphinx"]["config"] == {"nb_execution_raise_on_error": True, "student_edition": True}
+    assert config["sphinx"]["local_extensions"] == {"student_edition": str(ROOT / "book" / "_ext")}
+
+
+def test_the_sites_sources_and_download_lose_their_solutions(tmp_path):
+    """strip_site: the copies of the sources in _sources and the notebooks of the download."""
+    html_dir = tmp_path / "html"
+    (html_dir / "_sources").mkdir(parents=True)
+    shutil.copy(FIXTURE / "exercises.ipynb", html_dir / "_sources" / "exercises.ipynb")
+    shutil.copy(FIXTURE / "intro.md", html_dir / "_sources" / "intro.md")
+    with zipfile.ZipFile(html_dir / se.DOWNLOAD, "w") as archive:
+        archive.write(FIXTURE / "exercises.ipynb", "exercises.ipynb")
+        archive.writestr("README.txt", "run me")
+    replaced = se.strip_site(FIXTURE, html_dir)
+    assert replaced == ["_sources/exercises.ipynb", "_sources/intro.md", f"{se.DOWNLOAD}:exercises.ipynb"]
+    with zipfile.ZipFile(html_dir / se.DOWNLOAD) as archive:
+        zipped = nbformat.reads(archive.read("exercises.ipynb").decode(), as_version=4)
+        assert archive.read("README.txt") == b"run me"
+    for nb in (nbformat.read(html_dir / "_sources" / "exercises.ipynb", as_version=4), zipped):
+        assert not [c for c in nb.cells if "solution" in c.metadata.get("tags", [])]
+        assert "Exercises after the solution remain visible" in nb.cells[-1].source
+    intro = (html_dir / "_sources" / "intro.md").read_text()
     assert (
         "quartered disc" not in intro
         and "Name the rear frame" in intro
         and "Text after the solution" in intro
     )
-    with pytest.raises(ValueError, match="must lie outside the book's sources"):
-        se.write_student_sources(FIXTURE, FIXTURE / "notebooks")
 
 
 def test_normalised_fragments_survive_rendering():
@@ -207,9 +216,18 @@ def test_find_leaks_reads_pages_sources_and_notebooks_but_not_theme_assets(tmp_p
 def fixture_builds(tmp_path_factory):
     """The fixture book built in full and as the student edition."""
     tmp = tmp_path_factory.mktemp("student")
-    assert se.build(FIXTURE, tmp / "full") == 0, "the full build of the fixture book failed"
-    assert se.main(["--src", str(FIXTURE), "--copy", str(tmp / "src"), "--out", str(tmp / "student")]) == 0
+    assert se.build(FIXTURE, tmp / "full", student=False) == 0, "the full build of the fixture book failed"
+    reuse = tmp / "full" / "_build" / ".doctrees"
+    assert se.main(["--src", str(FIXTURE), "--out", str(tmp / "student"), "--reuse", str(reuse)]) == 0
     return tmp / "full", tmp / "student"
+
+
+def test_the_student_build_reuses_the_executions_of_the_full_build(fixture_builds):
+    """Given the full build's doctrees, the student edition executes nothing: myst-nb writes an
+    executed notebook (into jupyter_execute/) for each notebook it runs, and it wrote none."""
+    full, student = fixture_builds
+    assert list((full / "_build" / "jupyter_execute").glob("*.ipynb")), "positive control: the full build ran"
+    assert not list((student / "_build" / "jupyter_execute").glob("*.ipynb"))
 
 
 def test_leak_search_finds_solutions_in_the_full_build(fixture_builds, monkeypatch, capsys, tmp_path):
@@ -230,8 +248,9 @@ def test_leak_search_finds_solutions_in_the_full_build(fixture_builds, monkeypat
     )
     assert set(se.verify(FIXTURE, full)) == frags | {"<a rendered solution admonition>"}
     # the command's report, on the full site as if it were the student build
-    monkeypatch.setattr(se, "build", lambda copy_dir, out: 0)
-    assert se.main(["--src", str(FIXTURE), "--copy", str(tmp_path / "copy"), "--out", str(full)]) == 1
+    monkeypatch.setattr(se, "build", lambda src, out, reuse: 0)
+    monkeypatch.setattr(se, "strip_site", lambda src, html_dir: [])
+    assert se.main(["--src", str(FIXTURE), "--out", str(full)]) == 1
     report = capsys.readouterr().err
     assert "LEAK: the solution line 'a distinctive closing remark of the worked solution' is in " in report
     assert "html/_sources/exercises.ipynb" in report and "<a rendered solution admonition>" in report
@@ -253,9 +272,8 @@ def test_fixture_student_build_has_the_exercises_but_no_solution(fixture_builds)
 @pytest.mark.slow
 def test_student_edition_of_the_book_leaks_no_solution():
     """Build the real book's student edition and search it for every solution."""
-    copy_dir = Path(os.environ.get("STUDENT_EDITION_COPY", ROOT / "_build" / "student-src"))
     out = Path(os.environ.get("STUDENT_EDITION_OUT", ROOT / "_build" / "student"))
-    assert se.main(["--copy", str(copy_dir), "--out", str(out)]) == 0
+    assert se.main(["--out", str(out)]) == 0
     solutions, rest = se.solutions_and_rest(ROOT)
     frags = se.distinctive_fragments(solutions, rest)
     assert frags or not solutions, "the solutions have distinctive lines to search for"
