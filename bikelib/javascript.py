@@ -32,13 +32,24 @@ import functools
 import json
 from collections.abc import Mapping
 from pathlib import Path
+from types import SimpleNamespace
 
 import sympy as sm
 from sympy.printing.jscode import JavascriptCodePrinter
 
 from .errors import ArgumentError
-from .model import QUANTITY_NAMES
-from .parameters import PARAMETER_NAMES, benchmark
+from .geometry import POINT_NAMES, side_view_points
+from .model import MIN_RELATIVE_DET, QUANTITY_NAMES
+from .parameters import (
+    BODY_NAMES,
+    NONNEGATIVE_NAMES,
+    PARAMETER_NAMES,
+    PHYSICAL_RULES,
+    POSITIVE_NAMES,
+    ZERO_MEANS,
+    BenchmarkParameters,
+    benchmark,
+)
 from .symbolic import matrices_in_quantities, parameter_symbols, quantity_definitions, quantity_symbols
 
 __all__ = [
@@ -49,6 +60,7 @@ __all__ = [
     "hurwitz_coefficients",
     "javascript_assignments",
     "site_constants",
+    "physical_rules_data",
     "javascript_model",
     "write_javascript_model",
 ]
@@ -267,7 +279,9 @@ def javascript_assignments() -> dict[str, list[tuple[str, str]]]:
         earlier quantities; ``"matrices"``: the 16 entries ``M_00 ... K2_11``
         in the quantities; ``"polynomial"``: the nine ``a_kj`` in the entries
         and ``g``; ``"hurwitz"``: the 15 ``h_rn`` (row r, power n of u) in
-        the ``a_kj``.
+        the ``a_kj``; ``"geometry"``: the side-view points of
+        :func:`bikelib.geometry.side_view_points`, ``<point>_x`` and
+        ``<point>_y`` each, in the parameters and the quantities.
 
     Examples
     --------
@@ -295,7 +309,21 @@ def javascript_assignments() -> dict[str, list[tuple[str, str]]]:
     hurwitz = [
         (f"h_{r}{n}", jscode(e)) for r, row in enumerate(hurwitz_coefficients()) for n, e in enumerate(row)
     ]
-    return {"quantities": quantities, "matrices": entries, "polynomial": polynomial, "hurwitz": hurwitz}
+    names = SimpleNamespace(**{name: sm.Symbol(name, real=True) for name in PARAMETER_NAMES})
+    q = {name: sm.Symbol(name, real=True) for name in QUANTITY_NAMES}
+    points = side_view_points(names, q, sm.sin, sm.cos, sm.Max)
+    geometry = [
+        (f"{point}_{axis}", jscode(sm.sympify(points[point][k])))
+        for point in POINT_NAMES
+        for k, axis in enumerate("xy")
+    ]
+    return {
+        "quantities": quantities,
+        "matrices": entries,
+        "polynomial": polynomial,
+        "hurwitz": hurwitz,
+        "geometry": geometry,
+    }
 
 
 def _body(assignments: list[tuple[str, str]]) -> str:
@@ -354,11 +382,21 @@ _TEMPLATE = """\
     ];
   }}
 
+  /** Side-view points [x, height] [m] of the upright bicycle (bikelib.geometry.side_view_points). */
+  function geometry(p) {{
+    const {{{unpack}}} = p;
+    const {{{quantity_list}}} = quantities(p);
+{geometry}
+    return {{
+{geometry_points}
+    }};
+  }}
+
   // Data of the library (not formulas), for the explorer: bikelib.javascript.site_constants().
   const constants = Object.freeze({constants});
 
   root.bikelibModel = Object.freeze({{
-    PARAMETER_NAMES, QUANTITY_NAMES, quantities, matrices, polynomial, hurwitz, constants,
+    PARAMETER_NAMES, QUANTITY_NAMES, quantities, matrices, polynomial, hurwitz, geometry, constants,
     generator: "bikelib.javascript (SymPy {sympy})",
   }});
 }})(typeof window !== "undefined" ? window : globalThis);
@@ -379,7 +417,9 @@ def site_constants() -> dict[str, object]:
         ``controls``: the sliders of :data:`bikelib.explorer.CONTROLS`, each
         with its ``default`` (the benchmark's value);
         ``speeds``: the plots' speeds (:data:`bikelib.explorer.EXPLORER_SPEEDS`)
-        as ``[first, last, count]`` [m/s].
+        as ``[first, last, count]`` [m/s];
+        ``rules``: what the browser checks, from the library
+        (:func:`physical_rules_data`).
 
     Examples
     --------
@@ -405,6 +445,45 @@ def site_constants() -> dict[str, object]:
         "max_speed": MAX_SPEED,
         "controls": [{**asdict(c), "default": control_values(benchmark())[c.key]} for c in CONTROLS],
         "speeds": [float(EXPLORER_SPEEDS[0]), float(EXPLORER_SPEEDS[-1]), len(EXPLORER_SPEEDS)],
+        "rules": physical_rules_data(),
+    }
+
+
+def physical_rules_data() -> dict[str, object]:
+    """The data of the physical rules (:func:`bikelib.parameters.check_physical`) that the site's
+    JavaScript applies: which parameters, their units and meanings, the bodies, the limits.
+
+    Returns
+    -------
+    dict
+        ``names``: :data:`bikelib.parameters.PHYSICAL_RULES`; ``positive`` and
+        ``nonnegative``: ``{name: [unit, description]}`` of
+        :data:`bikelib.parameters.POSITIVE_NAMES` and ``NONNEGATIVE_NAMES``
+        (the latter with what a zero means, :data:`bikelib.parameters.ZERO_MEANS`);
+        ``units``: every parameter's unit; ``bodies``:
+        :data:`bikelib.parameters.BODY_NAMES`; ``max_speed`` [m/s] and
+        ``min_relative_det`` [-]: :data:`bikelib.validation.MAX_SPEED` and
+        :data:`bikelib.model.MIN_RELATIVE_DET`.
+
+    Examples
+    --------
+    >>> rules = physical_rules_data()
+    >>> rules["positive"]["mB"], rules["nonnegative"]["rF"][2], rules["min_relative_det"]
+    (['kg', 'rear frame (with rider) mass'], 'a skate, which does not spin', 1e-12)
+    """
+    from .validation import MAX_SPEED
+
+    def meta(name: str) -> list[str]:
+        return [BenchmarkParameters.unit(name), BenchmarkParameters.description(name)]
+
+    return {
+        "names": dict(PHYSICAL_RULES),
+        "positive": {name: meta(name) for name in POSITIVE_NAMES},
+        "nonnegative": {name: [*meta(name), ZERO_MEANS[name]] for name in NONNEGATIVE_NAMES},
+        "units": {name: BenchmarkParameters.unit(name) for name in PARAMETER_NAMES},
+        "bodies": dict(BODY_NAMES),
+        "max_speed": MAX_SPEED,
+        "min_relative_det": MIN_RELATIVE_DET,
     }
 
 
@@ -450,6 +529,8 @@ def javascript_model(constants: Mapping[str, object] | None = None) -> str:
         unpack_a="\n".join(f"    const a_{k}{j} = a[{k}][{j}];" for k, j in _COEFFICIENTS),
         hurwitz=_body(js["hurwitz"]),
         hurwitz_rows="\n".join(f"      [h_{r}0, h_{r}1, h_{r}2]," for r in range(5)),
+        geometry=_body(js["geometry"]),
+        geometry_points="\n".join(f"      {n}: [{n}_x, {n}_y]," for n in POINT_NAMES),
         constants=json.dumps(site_constants() if constants is None else dict(constants), allow_nan=False),
     )
 

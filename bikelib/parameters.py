@@ -34,6 +34,7 @@ __all__ = [
     "POSITIVE_NAMES",
     "PHYSICAL_RULES",
     "NONNEGATIVE_NAMES",
+    "ZERO_MEANS",
     "two_mass_skate",
     "with_rear_load",
 ]
@@ -52,6 +53,14 @@ POSITIVE_NAMES = ("w", "g", "mB", "mH")
 #: (:func:`two_mass_skate`) has both.
 NONNEGATIVE_NAMES = ("rR", "rF", "mR", "mF")
 
+#: What a zero of each of :data:`NONNEGATIVE_NAMES` means (for the messages of :func:`check_physical`).
+ZERO_MEANS = {
+    "rR": "a skate, which does not spin",
+    "rF": "a skate, which does not spin",
+    "mR": "a massless wheel",
+    "mF": "a massless wheel",
+}
+
 #: The physical rules of :func:`check_physical` by the name that
 #: :class:`bikelib.errors.NotPhysicalError` carries as ``rule`` (and the site's
 #: JavaScript reports too), each with what it asks, in words.
@@ -67,6 +76,7 @@ PHYSICAL_RULES = {
     "triangle": "every body's principal moments of inertia obey the triangle inequality",
 }
 
+#: The four bodies of the model by their letters, as messages and figures name them.
 BODY_NAMES = {
     "R": "rear wheel",
     "B": "rear frame and rider",
@@ -683,7 +693,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
         refuse("positive", name, arrays[name] <= 0.0, f" [{unit}]: {description} must be positive")
     for name in NONNEGATIVE_NAMES:
         unit, description = meta(name)
-        zero = "a massless wheel" if name.startswith("m") else "a skate, which does not spin"
+        zero = ZERO_MEANS[name]
         refuse(
             "nonnegative",
             name,

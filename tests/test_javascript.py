@@ -20,6 +20,7 @@ import sympy as sm
 
 import bikelib
 from bikelib import javascript
+from bikelib.geometry import bicycle_geometry
 from bikelib.model import (
     QUANTITY_NAMES,
     canonical_matrices,
@@ -38,7 +39,7 @@ ASSIGNMENT = re.compile(r"^\s*const (\w+) = (.+);$", re.M)
 TERNARY = re.compile(r"\(\((\w+) === (\w+)\) \? \((.+?)\) : \((.+?)\)\)")
 
 #: What the printed expressions call: JavaScript's Math, in Python.
-MATH = types.SimpleNamespace(pow=math.pow, sin=math.sin, cos=math.cos, sqrt=math.sqrt, PI=math.pi)
+MATH = types.SimpleNamespace(pow=math.pow, sin=math.sin, cos=math.cos, sqrt=math.sqrt, max=max, PI=math.pi)
 
 
 @pytest.fixture(scope="module")
@@ -137,6 +138,8 @@ def test_evaluating_the_printed_code_gives_the_library_numbers(code, p):
     for name in HURWITZ:
         r, n = int(name[2]), int(name[3])
         assert names[name] == pytest.approx(h[r, n], rel=1e-11, abs=1e-12 * np.abs(h[r]).max()), name
+    for point, (x, height) in bicycle_geometry(p).items():  # printed from side_view_points
+        assert [names[f"{point}_x"], names[f"{point}_y"]] == pytest.approx([x, height], rel=1e-13, abs=1e-15)
 
 
 def test_the_symbolic_polynomial_is_the_library_polynomial():

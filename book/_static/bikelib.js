@@ -1,4 +1,4 @@
-// bikelib in the reader's browser: eigenvalues and the exact self-stable speed range.
+// bikelib in the reader's browser: eigenvalues, the exact self-stable speed range, the modes.
 //
 // Hand-written; the model's formulas are NOT here. They are printed at build time from the
 // SymPy expressions of bikelib.symbolic (bikelib/javascript.py, book/_ext/bikelib_js.py) into
@@ -10,9 +10,10 @@
 //   bikelib.stableSpeedRange(p)     -> [v_weave, v_capsize] [m/s] (v_capsize may be Infinity),
 //                                      or null if never self-stable (bikelib.stable_speed_range)
 // p has the 26 benchmark parameters by name (SI units, lam in rad). A bicycle that is not
-// physical is refused, by the rules of bikelib.parameters.check_physical, with an Error naming
-// the parameter, its value and the rule. An optional last argument {triangleTolerance: x} is the
-// library's triangle_tolerance.
+// physical is refused, by the rules of bikelib.parameters.check_physical (their data generated
+// from the library), with a BikelibError whose .parameter and .rule are those of the library's
+// NotPhysicalError. An optional last argument {triangleTolerance: x} is the library's
+// triangle_tolerance. The geometry is printed from the library too (bikelib_model.js).
 (function (root) {
   "use strict";
 
@@ -23,51 +24,38 @@
   const NAMES = model.PARAMETER_NAMES;
 
   // -- validation: the rules of bikelib.parameters.check_physical ---------------------------
-  // Written again here (rules are code, not formulas of the model); tests/browser/test_explorer.py
-  // holds the two to the same verdicts, naming the same parameter.
-  const POSITIVE = {
-    w: ["m", "wheelbase"],
-    g: ["m/s^2", "gravitational acceleration"],
-    mB: ["kg", "rear frame (with rider) mass"],
-    mH: ["kg", "front frame (handlebar and fork) mass"],
-  };
-  const NONNEGATIVE = {
-    rR: ["m", "rear wheel radius", "a skate, which does not spin"],
-    rF: ["m", "front wheel radius", "a skate, which does not spin"],
-    mR: ["kg", "rear wheel mass", "a massless wheel"],
-    mF: ["kg", "front wheel mass", "a massless wheel"],
-  };
-  const BODIES = {
-    R: "rear wheel",
-    B: "rear frame and rider",
-    H: "front frame (handlebar and fork)",
-    F: "front wheel",
-  };
+  // The rules' data (which parameters, their units and meanings, the bodies, the limits) come
+  // from the library at build time (bikelib.javascript.physical_rules_data); the comparisons are
+  // here. A refusal is a BikelibError naming the parameter and the rule (a key of rules.names),
+  // as bikelib.errors.NotPhysicalError does; tests/browser/test_explorer.py compares the two by
+  // those, on hundreds of bicycles.
+  const RULES = model.constants.rules;
+  const MAX_SPEED = RULES.max_speed;
 
-  /** A number as Python's repr() writes a float: 85.0, -0.9, 1e-05. */
-  function pyRepr(x) {
-    if (typeof x !== "number") return JSON.stringify(x) === undefined ? String(x) : JSON.stringify(x);
-    if (Number.isNaN(x)) return "nan";
-    if (!Number.isFinite(x)) return x > 0 ? "inf" : "-inf";
-    if (Number.isInteger(x) && Math.abs(x) < 1e16) return x.toFixed(1);
-    const s = String(x);
-    return s.replace(/e([+-])(\d)$/, "e$10$2");
-  }
-
-  /** Python's format(x, ".{digits}g"). */
-  function formatG(x, digits) {
-    const s = x.toPrecision(digits);
-    if (s.includes("e")) {
-      let [m, e] = s.split("e");
-      if (m.includes(".")) m = m.replace(/0+$/, "").replace(/\.$/, "");
-      const n = parseInt(e, 10);
-      return `${m}e${n < 0 ? "-" : "+"}${String(Math.abs(n)).padStart(2, "0")}`;
+  /** An Error that says which parameter broke which rule (bikelib.errors.NotPhysicalError). */
+  class BikelibError extends Error {
+    constructor(message, parameter, rule) {
+      super(message);
+      this.name = "BikelibError";
+      this.parameter = parameter;
+      this.rule = rule;
     }
-    return s.includes(".") ? s.replace(/0+$/, "").replace(/\.$/, "") : s;
   }
 
-  function refuse(name, value, rule) {
-    throw new Error(`${name} = ${pyRepr(value)}${rule}`);
+  /** A value for a message: a number as JavaScript writes it, anything else as JSON or a string. */
+  function shown(x) {
+    if (typeof x === "number") return String(x);
+    if (typeof x === "bigint") return `${x}n`;
+    try {
+      const json = JSON.stringify(x);
+      return json === undefined ? String(x) : json.length > 80 ? `${json.slice(0, 77)}...` : json;
+    } catch (e) {
+      return Object.prototype.toString.call(x);
+    }
+  }
+
+  function refuse(name, value, rule, text) {
+    throw new BikelibError(`${name} = ${shown(value)} [${RULES.units[name] || "kg m^2"}]: ${text}`, name, rule);
   }
 
   function inertia(p, body) {
@@ -87,127 +75,88 @@
   }
 
   /**
-   * The 26 parameters as a plain object of numbers; an Error, naming the parameter, its value
-   * and the rule, if the bicycle is not physical (bikelib.parameters.check_physical).
+   * The 26 parameters as a plain object of numbers, read once; a BikelibError, naming the
+   * parameter and the rule, if the bicycle is not physical (bikelib.parameters.check_physical).
    * @param {object} p the parameters by name
    * @param {{triangleTolerance?: number}} [options] triangleTolerance: as triangle_tolerance
    */
   function checkBicycle(p, options) {
     const opts = options || {};
     if (p === null || typeof p !== "object" || Array.isArray(p)) {
-      throw new TypeError(`p = ${pyRepr(p)}: must be an object of the 26 parameters by name`);
+      throw new TypeError(`p = ${shown(p)}: must be an object of the 26 parameters by name`);
     }
-    const lower = Object.fromEntries(NAMES.map((n) => [n.toLowerCase(), n]));
-    const unknown = Object.keys(p)
+    const keys = Object.keys(p);
+    const lower = new Map(NAMES.map((n) => [n.toLowerCase(), n]));
+    const unknown = keys
       .filter((k) => !NAMES.includes(k))
-      .map((k) => (lower[k.toLowerCase()] ? `'${k}' (did you mean '${lower[k.toLowerCase()]}'?)` : `'${k}'`));
-    const missing = NAMES.filter((n) => !(n in p)).map((n) => `'${n}'`);
+      .map((k) => (lower.has(k.toLowerCase()) ? `'${k}' (did you mean '${lower.get(k.toLowerCase())}'?)` : `'${k}'`));
+    const missing = NAMES.filter((n) => !Object.prototype.hasOwnProperty.call(p, n)).map((n) => `'${n}'`);
     const problems = [];
     if (unknown.length) problems.push("unknown parameter(s) " + unknown.join(", "));
     if (missing.length) problems.push("missing parameter(s) " + missing.join(", "));
     if (problems.length) throw new Error(problems.join("; "));
+    const bike = {};
     for (const name of NAMES) {
-      const value = p[name];
+      const value = p[name]; // read once: what is checked is what is computed with
       if (typeof value !== "number") {
         const kind = value === null ? "None" : typeof value === "boolean" ? "bool" : typeof value;
-        throw new TypeError(`${name} = ${pyRepr(value)}: must be a real number, not ${kind}`);
+        throw new TypeError(`${name} = ${shown(value)}: must be a real number, not ${kind}`);
       }
+      bike[name] = value;
     }
     const tol = opts.triangleTolerance === undefined ? 0.0 : opts.triangleTolerance;
     if (typeof tol !== "number" || !(tol >= 0 && tol < 1)) {
-      throw new Error(`triangle_tolerance = ${pyRepr(tol)}: must lie in [0, 1)`);
+      throw new Error(`triangle_tolerance = ${shown(tol)}: must lie in [0, 1)`);
     }
     for (const name of NAMES) {
-      if (!Number.isFinite(p[name])) refuse(name, p[name], ": must be finite");
+      if (!Number.isFinite(bike[name])) throw new BikelibError(`${name} = ${shown(bike[name])}: must be finite`, name, "finite");
     }
-    for (const [name, [unit, description]] of Object.entries(POSITIVE)) {
-      if (p[name] <= 0) refuse(name, p[name], ` [${unit}]: ${description} must be positive`);
+    for (const [name, [, description]] of Object.entries(RULES.positive)) {
+      if (bike[name] <= 0) refuse(name, bike[name], "positive", `${description} must be positive`);
     }
-    for (const [name, [unit, description, zero]] of Object.entries(NONNEGATIVE)) {
-      if (p[name] < 0) refuse(name, p[name], ` [${unit}]: ${description} must be positive or zero (zero: ${zero})`);
+    for (const [name, [, description, zero]] of Object.entries(RULES.nonnegative)) {
+      if (bike[name] < 0) refuse(name, bike[name], "nonnegative", `${description} must be positive or zero (zero: ${zero})`);
     }
-    if (Math.abs(p.lam) >= Math.PI / 2) {
-      refuse("lam", p.lam, " [rad]: steer axis tilt must lie in (-pi/2, pi/2)");
-    }
-    for (const [name, body] of [["zB", "B"], ["zH", "H"]]) {
-      if (p[name] >= 0) {
-        refuse(
-          name,
-          p[name],
-          ` [m]: the centre of mass of the ${BODIES[body]} must be above the ground ` +
-            `(z points down, so ${name} < 0)`,
-        );
-      }
+    if (Math.abs(bike.lam) >= Math.PI / 2) refuse("lam", bike.lam, "steer_tilt", `breaks the rule that ${RULES.names.steer_tilt}`);
+    for (const name of ["zB", "zH"]) {
+      if (bike[name] >= 0) refuse(name, bike[name], "above_ground", `breaks the rule that ${RULES.names.above_ground} (z points down, so ${name} < 0)`);
     }
     for (const body of ["R", "F"]) {
-      const wheel = BODIES[body];
-      const spin = p[`I${body}yy`];
-      const diameter = p[`I${body}xx`];
-      if (p[`r${body}`] === 0 && spin !== 0) {
-        refuse(
-          `r${body}`,
-          p[`r${body}`],
-          ` [m]: a ${wheel} of zero radius is a skate, which does not spin, so its spin inertia ` +
-            `I${body}yy must be zero too, not ${pyRepr(spin)} [kg m^2]`,
-        );
+      const [spin, diameter] = [bike[`I${body}yy`], bike[`I${body}xx`]];
+      if (bike[`r${body}`] === 0 && spin !== 0) {
+        refuse(`r${body}`, bike[`r${body}`], "skate", `breaks the rule that ${RULES.names.skate}; I${body}yy = ${spin}`);
       }
-      if (p[`m${body}`] === 0 && (spin !== 0 || diameter !== 0)) {
-        refuse(
-          `m${body}`,
-          p[`m${body}`],
-          ` [kg]: a ${wheel} without mass has no inertia, so I${body}xx and I${body}yy must be zero ` +
-            `too, not ${pyRepr(diameter)} and ${pyRepr(spin)} [kg m^2]`,
-        );
+      if (bike[`m${body}`] === 0 && (spin !== 0 || diameter !== 0)) {
+        refuse(`m${body}`, bike[`m${body}`], "massless", `breaks the rule that ${RULES.names.massless}; I${body}xx = ${diameter}, I${body}yy = ${spin}`);
       }
     }
-    for (const [body, bodyName] of Object.entries(BODIES)) {
-      const [ixx, iyy, izz, ixz] = inertia(p, body);
-      const semiDefinite = `the inertia tensor of the ${bodyName} must be positive semi-definite`;
+    for (const [body, bodyName] of Object.entries(RULES.bodies)) {
+      const [ixx, iyy, izz, ixz] = inertia(bike, body);
+      const text = `breaks the rule that ${RULES.names.semidefinite} (here the ${bodyName}'s)`;
       for (const [key, value] of [["xx", ixx], ["yy", iyy], ["zz", izz]]) {
         const param = `I${body}${key}`;
-        if (value < 0) {
-          refuse(param in p ? param : `I${body}xx`, value, ` [kg m^2]: ${semiDefinite}, so ${param} must not be negative`);
-        }
+        if (value < 0) refuse(param in bike ? param : `I${body}xx`, value, "semidefinite", text);
       }
-      // I_xx I_zz >= I_xz^2, up to round-off
+      // I_xx I_zz >= I_xz^2, up to round-off; a zero moment is named first, as the cause
       if ((body === "B" || body === "H") && ixx * izz - ixz * ixz < -1e-12 * ixz * ixz) {
-        const xz = `I${body}xz`;
         for (const zero of [`I${body}xx`, `I${body}zz`]) {
-          if (p[zero] === 0) {
-            refuse(
-              zero,
-              0.0,
-              ` [kg m^2]: ${semiDefinite}: a zero moment ${zero} needs a zero product of inertia, ` +
-                `but ${xz} = ${pyRepr(ixz)}`,
-            );
-          }
+          if (bike[zero] === 0) refuse(zero, 0.0, "semidefinite", `${text}: a zero moment needs I${body}xz = 0`);
         }
-        refuse(xz, ixz, ` [kg m^2]: ${semiDefinite}, which needs ${xz}^2 <= I${body}xx*I${body}zz = ${pyRepr(ixx * izz)}`);
+        refuse(`I${body}xz`, ixz, "semidefinite", `${text}: I${body}xz^2 <= I${body}xx I${body}zz`);
       }
-      const [small, middle, large] = principalMoments(p, body);
+      const [small, middle, large] = principalMoments(bike, body);
       const rest = Math.max(small + middle, 0.0);
       if (large - rest > tol * rest + 1e-12 * large) {
-        const params = body === "R" || body === "F" ? `I${body}xx, I${body}yy` : `I${body}xx, I${body}yy, I${body}zz, I${body}xz`;
-        const head =
-          `${bodyName} (${body}; ${params}): principal moments of inertia ` +
-          `(${formatG(small, 6)}, ${formatG(middle, 6)}, ${formatG(large, 6)}) kg m^2 break the ` +
-          "triangle inequality: the largest ";
-        if (small + middle <= 0) {
-          throw new Error(
-            head +
-              "is not zero, but the other two are (a body whose moments vanish about two axes is a " +
-              "point or a rod, and has none about the third either)",
-          );
-        }
-        const e = large / (small + middle) - 1.0;
-        const accept =
-          e < 1
-            ? `If this is measurement error, accept it knowingly with triangle_tolerance >= ${formatG(e, 3)}`
-            : "No triangle_tolerance (< 1) accepts this";
-        throw new Error(head + `exceeds the sum of the other two by ${formatG(100 * e, 3)} %. ${accept}`);
+        const excess = small + middle > 0 ? ` by ${(100 * (large / (small + middle) - 1)).toPrecision(3)} %` : "";
+        throw new BikelibError(
+          `${bodyName} (${body}): principal moments (${[small, middle, large].map((x) => x.toPrecision(6)).join(", ")}) ` +
+            `kg m^2 break the rule that ${RULES.names.triangle}${excess}`,
+          body,
+          "triangle",
+        );
       }
     }
-    return Object.fromEntries(NAMES.map((n) => [n, p[n]]));
+    return bike;
   }
 
   /** Refuse a physical bicycle whose model's numbers leave floating point (bikelib.validation.check_model_range). */
@@ -219,16 +168,14 @@
       .filter(([, o]) => o >= top / 2)
       .sort((x, y) => y[1] - x[1])
       .slice(0, 3)
-      .map(([k]) => `${k} = ${formatG(bike[k], 6)}`);
-    const which = extreme.length > 1 ? "parameters are" : "parameter is";
-    throw new Error(
-      `p: ${problem} for this bicycle, whose most extreme ${which} ${extreme.join(", ")} (SI units); ` +
+      .map(([k]) => `${k} = ${bike[k].toPrecision(6)}`);
+    throw new BikelibError(
+      `p: ${problem} for this bicycle, whose most extreme parameters are ${extreme.join(", ")} (SI units); ` +
         "check the values and their units",
+      "p",
+      "model_range",
     );
   }
-
-  /** The smallest det M / (M[0, 0] M[1, 1]) accepted (bikelib.model.MIN_RELATIVE_DET). */
-  const MIN_RELATIVE_DET = 1e-12;
 
   /** {M, C1, K0, K2} of a checked bicycle, refused where round-off would swamp them (canonical_matrices). */
   function checkedMatrices(bike) {
@@ -238,30 +185,26 @@
     const relativeDet = 1.0 - (m.M[0][1] / m.M[0][0]) * (m.M[1][0] / m.M[1][1]);
     checkModelRange(
       bike,
-      m.M[0][0] > 0 && m.M[1][1] > 0 && relativeDet > MIN_RELATIVE_DET,
-      "the model's mass matrix M is singular to working precision (a diagonal entry is 0, or " +
-        `det M / (M[0, 0] M[1, 1]) <= MIN_RELATIVE_DET = ${formatG(MIN_RELATIVE_DET, 6)}: roll or steer ` +
-        "has no inertia, or it underflows, or one body is so heavy that the others are lost to round-off)",
+      m.M[0][0] > 0 && m.M[1][1] > 0 && relativeDet > RULES.min_relative_det,
+      `the model's mass matrix M is singular to working precision (det M / (M[0, 0] M[1, 1]) <= ${RULES.min_relative_det})`,
     );
     return m;
   }
 
-  const MAX_SPEED = 1000.0;
-
   function checkSpeeds(speeds) {
     const list = typeof speeds === "number" ? [speeds] : speeds;
     if (!Array.isArray(list) && !ArrayBuffer.isView(list)) {
-      throw new TypeError(`speeds = ${pyRepr(speeds)}: must be an array of speeds [m/s]`);
+      throw new TypeError(`speeds = ${shown(speeds)}: must be an array of speeds [m/s]`);
     }
     for (let i = 0; i < list.length; i++) {
       const v = list[i];
       if (typeof v !== "number") {
-        throw new TypeError(`speeds[${i}] = ${pyRepr(v)}: must be a real number [m/s], not ${typeof v}`);
+        throw new TypeError(`speeds[${i}] = ${shown(v)}: must be a real number [m/s], not ${typeof v}`);
       }
-      if (!Number.isFinite(v)) throw new Error(`speeds[${i}] = ${pyRepr(v)}: must be finite`);
+      if (!Number.isFinite(v)) throw new Error(`speeds[${i}] = ${shown(v)}: must be finite`);
       if (Math.abs(v) > MAX_SPEED) {
         throw new Error(
-          `speeds[${i}] = ${pyRepr(v)}: speeds must lie within +-${MAX_SPEED} m/s ` +
+          `speeds[${i}] = ${shown(v)}: speeds must lie within +-${MAX_SPEED} m/s ` +
             "(beyond it round-off swamps the model's smallest eigenvalue)",
         );
       }
@@ -644,7 +587,7 @@
     const list = Array.from(checkSpeeds(speeds));
     if (list.length < 2) throw new Error("speeds: need at least two speeds");
     for (let i = 1; i < list.length; i++) {
-      if (!(list[i] > list[i - 1])) throw new Error(`speeds[${i}] = ${pyRepr(list[i])}: speeds must be strictly increasing`);
+      if (!(list[i] > list[i - 1])) throw new Error(`speeds[${i}] = ${shown(list[i])}: speeds must be strictly increasing`);
     }
     const m = checkedMatrices(bike);
     const tracks = [eigenvaluesAt(m, bike.g, list[0])];
@@ -687,30 +630,15 @@
     };
   }
 
-  /** Side-view points [x, height] [m] of the upright bicycle (bikelib.geometry.bicycle_geometry). */
+  /** Side-view points [x, height] [m] of the upright bicycle (bikelib.geometry.bicycle_geometry),
+   * printed from the library's formulas (bikelib.geometry.side_view_points). */
   function geometry(p, options) {
-    const bike = checkBicycle(p, options);
-    const q = model.quantities(bike);
-    const steer = [-Math.sin(bike.lam), Math.cos(bike.lam)];
-    const ground = [bike.w + bike.c, 0.0];
-    const reach = (1.3 * Math.max(bike.rF, -bike.zH, 0.5)) / Math.cos(bike.lam);
-    return {
-      rear_contact: [0, 0],
-      front_contact: [bike.w, 0],
-      rear_hub: [0, bike.rR],
-      front_hub: [bike.w, bike.rF],
-      axis_ground: ground,
-      axis_top: [ground[0] + reach * steer[0], ground[1] + reach * steer[1]],
-      steer_dir: steer,
-      com_B: [bike.xB, -bike.zB],
-      com_H: [bike.xH, -bike.zH],
-      com_A: [q.xA, -q.zA],
-      com_T: [q.xT, -q.zT],
-    };
+    return model.geometry(checkBicycle(p, options));
   }
 
   root.bikelib = Object.freeze({
     PARAMETER_NAMES: NAMES,
+    BikelibError,
     constants: model.constants,
     checkBicycle,
     eigenvalues,

@@ -27,6 +27,10 @@ import numpy as np
 import pytest
 
 import bikelib
+from bikelib.errors import ModelRangeError, NotPhysicalError
+from bikelib.geometry import bicycle_geometry
+from bikelib.modes import track_modes
+from bikelib.parameters import PARAMETER_NAMES, PHYSICAL_RULES
 from bikelib.stable_speeds import stable_speed_range
 from tests.browser.conftest import ROOT
 
@@ -208,39 +212,103 @@ def _bad_bicycles() -> list[tuple[str, dict]]:
     ]
 
 
-@pytest.mark.parametrize(("name", "values"), _bad_bicycles(), ids=[n for n, _ in _bad_bicycles()])
-def test_a_bicycle_the_library_refuses_is_refused_naming_the_parameter(page, name, values):
-    with pytest.raises(ValueError) as refused:
-        bikelib.eigenvalues(bikelib.BenchmarkParameters(**values), [1.0])
-    python = str(refused.value)
-    js = page.evaluate(
-        """(p) => { const out = {};
-          for (const [k, f] of [["eigenvalues", () => bikelib.eigenvalues(p, [1])],
-                                ["range", () => bikelib.stableSpeedRange(p)]]) {
-            try { f(); out[k] = null; } catch (e) { out[k] = e.message; } }
-          return out; }""",
-        values,
-    )
-    for kind, message in js.items():
-        assert message, f"{kind}: {name} = {values[name]} was accepted; the library says: {python}"
-        assert name in message, (message, python)
-        # the same parameter, value and unit ("IBxz = 10.0 [kg m^2]"), the same body, or for a bicycle
-        # beyond floating point the same most extreme parameter
-        head, python_head = message.split(":")[0], python.split(":")[0]
-        if python_head == "p":
-            assert head == "p" and f"{name} = {values[name]:.6g}" in message, (message, python)
-        elif python_head.startswith(name):
-            assert head == python_head, (message, python)
-        else:  # a body's triangle inequality: the library names the body, the explorer its parameters too
-            assert head.split(" (")[0] == python_head.split(" (")[0], (message, python)
+def python_refusal(values: dict) -> tuple[str, str] | None:
+    """``(parameter, rule)`` of the library's refusal of a bicycle (``("p", "model_range")`` for one
+    beyond floating point), or None if it is accepted."""
+    try:
+        bikelib.stable_speed_range(bikelib.BenchmarkParameters(**values))
+    except NotPhysicalError as error:
+        return error.parameter, error.rule
+    except ModelRangeError:
+        return "p", "model_range"
+    return None
 
 
-def test_nan_is_refused_as_not_finite(page):
-    message = page.evaluate(
-        "(p) => { try { bikelib.eigenvalues({...p, c: NaN}, [1]); } catch (e) { return e.message; } }",
-        bikelib.benchmark().to_dict(),
+JS_REFUSALS = """(ps) => ps.map((p) => [() => bikelib.eigenvalues(p, [1]), () => bikelib.stableSpeedRange(p)]
+  .map((f) => { try { f(); return null; } catch (e) { return [e.parameter, e.rule, e.message]; } }))"""
+
+
+def broken_bicycles(n: int = N_BICYCLES, seed: int = 7) -> list[dict]:
+    """``n`` bicycles of :func:`random_bicycles`, each with one parameter (or two, for a skate or a
+    massless wheel that spins) set to break a rule, or to leave floating point."""
+    rng = np.random.default_rng(seed)
+    breaks = [
+        lambda d: d | {str(rng.choice(["w", "g", "mB", "mH"])): -float(rng.uniform(0, 2))},
+        lambda d: d | {str(rng.choice(["rR", "rF", "mR", "mF"])): -float(rng.uniform(0.01, 1))},
+        lambda d: d | {"lam": float(rng.choice([-1, 1]) * rng.uniform(np.pi / 2, 4))},
+        lambda d: d | {str(rng.choice(["zB", "zH"])): float(rng.uniform(0, 1))},
+        lambda d: d | {str(rng.choice(["rR", "rF"])): 0.0},  # a skate that spins
+        lambda d: d | {str(rng.choice(["mR", "mF"])): 0.0},  # a massless wheel with inertia
+        lambda d: d | {str(rng.choice(["IBxx", "IByy", "IHzz", "IFxx"])): -float(rng.uniform(0.1, 5))},
+        lambda d: d | {"IBxz": float(rng.choice([-1, 1])) * 2 * float(np.sqrt(d["IBxx"] * d["IBzz"]))},
+        lambda d: d | {"IRyy": 3.0 * d["IRxx"]},  # a wheel beyond the triangle inequality
+        lambda d: d | {"IHxx": 5.0 * (d["IHyy"] + d["IHzz"])},
+        lambda d: d | {str(rng.choice(PARAMETER_NAMES)): float(rng.choice([np.nan, np.inf, -np.inf]))},
+        lambda d: d | {"mB": 1e300},  # physical, but beyond floating point
+    ]
+    return [breaks[k % len(breaks)](b.to_dict()) for k, b in enumerate(random_bicycles(n, seed))]
+
+
+def test_the_browser_refuses_what_the_library_refuses_by_parameter_and_rule(page):
+    """On 200 broken bicycles (every rule of PHYSICAL_RULES, and floating point), the JavaScript
+    names the parameter and the rule that the library's NotPhysicalError names."""
+    bikes = broken_bicycles() + [values for _, values in _bad_bicycles()]
+    got = page.evaluate(JS_REFUSALS, bikes)
+    rules = set()
+    for values, verdicts in zip(bikes, got):
+        python = python_refusal(values)
+        assert python is not None, values
+        rules.add(python[1])
+        for verdict in verdicts:
+            assert verdict is not None, (
+                f"accepted by the browser, refused by the library as {python}: {values}"
+            )
+            assert tuple(verdict[:2]) == python, (verdict, python)
+            assert verdict[0] in verdict[2], verdict  # the message names what it refuses
+    assert rules == set(PHYSICAL_RULES) | {"model_range"}, "every rule is exercised"
+
+
+def test_the_geometry_is_the_librarys_on_200_bicycles(page):
+    bikes = random_bicycles()
+    got = page.evaluate("(ps) => ps.map((p) => bikelib.geometry(p))", [b.to_dict() for b in bikes])
+    for b, js in zip(bikes, got):
+        want = bicycle_geometry(b)
+        assert set(js) == set(want)
+        for name, point in want.items():
+            np.testing.assert_allclose(js[name], point, rtol=1e-12, atol=1e-12, err_msg=name)
+
+
+def test_the_modes_are_tracked_as_in_the_library_on_200_bicycles(page):
+    """trackModes follows and names the weave, capsize and caster as bikelib.modes.track_modes does.
+
+    Every speed has the library's four eigenvalues. The names are compared on every bicycle whose
+    capsize and caster stay real: where they too form a complex pair (some bicycles, at low or high
+    speed), which real root continues which branch where a pair forms or splits is a tie that
+    round-off breaks, in either implementation."""
+    bikes = random_bicycles()
+    speeds = np.linspace(0.0, 10.0, 101)
+    got = page.evaluate(
+        "([ps, v]) => ps.map((p) => bikelib.trackModes(p, v))",
+        [[b.to_dict() for b in bikes], speeds.tolist()],
     )
-    assert message == "c = nan: must be finite"
+    named = 0
+    for b, js in zip(bikes, got):
+        tracked = track_modes(b, speeds)
+        theirs = {
+            k: np.array(js[k], dtype=float) @ np.array([1.0, 1j]) for k in ("weave", "capsize", "caster")
+        }
+        ours = {k: tracked.mode(k) for k in theirs}
+        tol = 1e-8 * (1.0 + np.abs(tracked.eigenvalues))
+        every = np.concatenate(
+            [theirs["weave"], theirs["capsize"][:, None], theirs["caster"][:, None]], axis=1
+        )
+        assert np.all(np.abs(np.sort_complex(every) - np.sort_complex(tracked.eigenvalues)) <= tol), b
+        if np.any(ours["capsize"].imag != 0) or np.any(ours["caster"].imag != 0):
+            continue
+        named += 1
+        for k in theirs:
+            assert np.all(np.abs(theirs[k] - ours[k]) <= 1e-8 * (1.0 + np.abs(ours[k]))), (k, b)
+    assert named >= 0.75 * len(bikes), f"the names are compared on {named} bicycles only"
 
 
 def test_names_types_and_speeds_are_checked(page):
@@ -258,8 +326,8 @@ def test_names_types_and_speeds_are_checked(page):
     assert messages[0] == "unknown parameter(s) 'mb' (did you mean 'mB'?); missing parameter(s) 'mB'"
     assert messages[1].startswith('mB = "85": must be a real number')
     assert messages[2] == "mB = true: must be a real number, not bool"
-    assert messages[3].startswith("speeds[1] = 2000.0: speeds must lie within +-1000")
-    assert messages[4] == "speeds[1] = nan: must be finite"
+    assert messages[3].startswith("speeds[1] = 2000: speeds must lie within +-1000")
+    assert messages[4] == "speeds[1] = NaN: must be finite"
 
 
 def test_the_two_mass_skate_works_as_in_the_library(page):
