@@ -230,7 +230,9 @@ def graded_class(assigned, tmp_path_factory):
     folder, out = tmp_path_factory.mktemp("submissions"), tmp_path_factory.mktemp("grades")
     expected = _class(assigned, folder, out)
     started = time.perf_counter()
-    grade.grade_class("stability", folder, out, jobs=2, timeout=10)
+    # 6 s a cell: a right submission's slowest cell takes about 1 s; the one that hangs and the one
+    # that ignores interrupts cost 6 s and 4 x 6 s
+    grade.grade_class("stability", folder, out, jobs=2, timeout=6)
     seconds = time.perf_counter() - started
     with open(out / "stability.csv", encoding="utf-8") as table:
         rows = list(csv.DictReader(table))

@@ -56,3 +56,10 @@ def test_stable_range_agrees_with_eigenvalue_signs():
     # at the boundaries the largest real part is zero (to round-off)
     at = bikelib.eigenvalues(p, [vw, vc]).real.max(axis=1)
     np.testing.assert_allclose(at, 0.0, atol=1e-9)
+
+
+def test_the_chapters_compare_with_the_published_range():
+    """The chapters' hidden checks take the published range from the library: it is the paper's."""
+    from bikelib.stable_speeds import PUBLISHED_STABLE_RANGE
+
+    assert PUBLISHED_STABLE_RANGE == (V_WEAVE_PUB, V_CAPSIZE_PUB)

@@ -33,11 +33,12 @@ from bikelib.modes import track_modes
 from bikelib.parameters import PARAMETER_NAMES, PHYSICAL_RULES
 from bikelib.stable_speeds import stable_speed_range
 from tests.browser.conftest import ROOT
+from tests.reference import V_CAPSIZE_PUB, V_WEAVE_PUB
 
 PAGE = "notebooks/08_design_and_explorer.html"
 #: Speeds of the comparison [m/s]: a grid, 0.684 m/s (the benchmark's two real roots meet at
 #: 0.68428 m/s), the weave and capsize speeds of the benchmark, and fast ones.
-SPEEDS = sorted({*np.linspace(0.0, 10.0, 41).tolist(), 0.684, 0.6843, 4.2923825, 6.0242620, 15.0, 40.0})
+SPEEDS = sorted({*np.linspace(0.0, 10.0, 41).tolist(), 0.684, 0.6843, V_WEAVE_PUB, V_CAPSIZE_PUB, 15.0, 40.0})
 TOLERANCE = 1e-9
 N_BICYCLES = 200
 

@@ -13,7 +13,7 @@ reader:
   is shown with; the smallest text of each SVG figure at least 9 px at
   1280 px; the animation as wide as the column.
 
-Full-page screenshots go to ``_build/screenshots/<width>/``.
+Full-page screenshots (JPEG) go to ``_build/screenshots/<width>/``.
 """
 
 from __future__ import annotations
@@ -113,9 +113,11 @@ def layout(site, site_url, browser_context):
             for doc in toc_files():
                 page.goto(f"{site_url}{doc}.html", wait_until="load")
                 results[name, doc] = page.evaluate(MEASURE)
-                page.screenshot(
-                    path=str(out / str(w) / (doc.replace("/", "__") + ".png")),
+                page.screenshot(  # JPEG: a long page's PNG takes half as long again to encode
+                    path=str(out / str(w) / (doc.replace("/", "__") + ".jpg")),
                     full_page=True,
+                    type="jpeg",
+                    quality=85,
                     timeout=180_000,
                 )
         finally:
