@@ -95,7 +95,7 @@ test: lint $(MATHJAX_STAMP)
 
 # The everyday loop: no notebook is executed, no book is built, no browser.
 check: lint
-	$(ONE_THREAD) $(BIN)/python -m pytest -q -m "not slow" bikelib answers scripts tests \
+	$(ONE_THREAD) $(BIN)/python -m pytest -q -n $(JOBS) --dist loadscope -m "not slow" bikelib answers scripts tests \
 	  --ignore=tests/browser --ignore=tests/test_student_edition.py
 
 lint: $(STAMP)

@@ -171,7 +171,8 @@ def _run(
     nb.cells.append(nbformat.v4.new_code_cell(EXTRACT % (MARKER, [*names, "student_id"])))
     keep = {k: v for k, v in os.environ.items() if k in ("HOME", "LANG", "TMPDIR")}
     env = {**keep, "PATH": str(kernels / "bin"), "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1"}
-    env |= {"OMP_NUM_THREADS": "1", "PYTHONNOUSERSITE": "1"}
+    # BIKELIB_CACHE=off: no kernel reads a cache file that another submission could have written
+    env |= {"OMP_NUM_THREADS": "1", "PYTHONNOUSERSITE": "1", "BIKELIB_CACHE": "off"}
     os.environ["JUPYTER_PATH"] = str(kernels / "share" / "jupyter")  # this worker finds the kernel
     with tempfile.TemporaryDirectory() as folder:
         # otter's checks read the notebook (its public tests are in its metadata) from the folder
@@ -374,6 +375,8 @@ def grade_class(
 ) -> list[Result]:
     """Grade every submission in ``folder``; write ``out/<set>.csv`` and ``out/<set>/<id>.json``."""
     key.questions(set_name)  # an unknown set fails before any work
+    # the key's own derivations read no cache file: a submission runs as the same user and could write one
+    os.environ["BIKELIB_CACHE"] = "off"
     found = submissions(folder)
     target = Path(out) / f"{set_name}.csv"
     kept = hand_marks(target)  # read before any submission runs: grading again keeps them

@@ -183,3 +183,39 @@ def test_free_response_matches_eigenvalues():
 def test_simulate_checks_times(model):
     with pytest.raises(ValueError, match=r"t = \[1.0, 2.0\]: the times must start at 0"):
         nl.simulate(bikelib.benchmark(), 5.0, [1.0, 2.0])
+
+
+def test_the_derivation_is_kept_between_processes(tmp_path, monkeypatch):
+    """derive() writes its result into the cache once and reads it back after; a damaged file is
+    derived again and replaced; BIKELIB_CACHE=off neither reads nor writes."""
+    model, calls = nl.derive(), []
+    monkeypatch.setattr(nl, "kane_derivation", lambda: calls.append(1) or model)
+    monkeypatch.setenv(nl.CACHE_DIR_ENV, str(tmp_path))
+    fresh = nl.derive.__wrapped__  # derive() without its per-process memory
+    path = nl.derivation_cache_path()
+    assert path.parent == tmp_path and not path.exists()
+    first = fresh()
+    assert calls == [1] and path.is_file()
+    second = fresh()
+    assert calls == [1], "read back, not derived"
+    assert (
+        second.mass_matrix == first.mass_matrix
+        and second.q == first.q
+        and second.holonomic == first.holonomic
+    )
+    path.write_bytes(b"not a pickle")
+    assert fresh().forcing == model.forcing and calls == [1, 1]
+    assert nl.pickle.loads(path.read_bytes()).potential == model.potential, "replaced"
+    path.unlink()
+    monkeypatch.setenv(nl.CACHE_ENV, "off")
+    assert nl.derivation_cache_path() is None
+    fresh()
+    assert calls == [1, 1, 1] and not path.exists()
+
+
+@pytest.mark.slow
+def test_the_cached_derivation_is_the_derivation():
+    """What the cache gives is what Kane's method derives now."""
+    derived, cached = nl.kane_derivation(), nl.derive()
+    for name in ("mass_matrix", "forcing", "constraint", "holonomic", "speed", "potential"):
+        assert getattr(derived, name) == getattr(cached, name), name
