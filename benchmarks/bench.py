@@ -12,7 +12,8 @@ import control as python_control
 import numpy as np
 
 import bikelib
-from bikelib import controllability, design, modes, nonlinear, stable_speeds
+from bikelib import controllability, design, nonlinear, stable_speeds
+from bikelib.explorer import explorer_view
 from bikelib.plotting import EigenvalueExplorerFigure
 
 
@@ -21,12 +22,11 @@ def best_ms(stmt, number: int, repeat: int = 7) -> float:
     return 1e3 * min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
 
 
-SPEEDS_201 = np.linspace(0.0, 10.0, 201)
 
 
 def _explorer_state(bike: bikelib.BenchmarkParameters) -> tuple:
-    """What the explorer shows of a bicycle: its tracked modes and its stable range."""
-    return modes.track_modes(bike, SPEEDS_201), bikelib.stable_speed_range(bike)
+    """What the explorer shows of a bicycle (bikelib.explorer.explorer_view): modes and stable range."""
+    return explorer_view(bike, 5.0)[:2]
 
 
 def _explorer_redraw(view: EigenvalueExplorerFigure, bike: bikelib.BenchmarkParameters) -> bytes:
