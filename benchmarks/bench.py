@@ -22,8 +22,6 @@ def best_ms(stmt, number: int, repeat: int = 7) -> float:
     return 1e3 * min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
 
 
-
-
 def _explorer_state(bike: bikelib.BenchmarkParameters) -> tuple:
     """What the explorer shows of a bicycle (bikelib.explorer.explorer_view): modes and stable range."""
     return explorer_view(bike, 5.0)[:2]

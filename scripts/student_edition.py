@@ -41,6 +41,8 @@ NOT_BOOK = frozenset(
     "_build bikelib bikelib.egg-info tests benchmarks scripts assignments __pycache__ node_modules".split()
 )
 DEFAULT_OUT = ROOT / "_build" / "student"
+#: The copy of the HTML build's environment that book/_ext/student_edition.py keeps in the doctrees.
+HTML_ENVIRONMENT = "environment-html.pickle"
 #: The download of the site (book/_ext/site_download.py), whose notebooks lose their solutions too.
 DOWNLOAD = "bicycle-book-notebooks.zip"
 _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)
@@ -230,11 +232,14 @@ def site_text(path: Path) -> str:
 
 
 def find_leaks(site: Path, frags: set[str]) -> dict[str, list[str]]:
-    """``{fragment: [files]}``: where below ``site`` (in its text files, not ``_static`` nor ``.doctrees``)."""
+    """``{fragment: [files]}``: where below ``site`` (in its text files, not ``_static``, ``.doctrees``
+    nor ``jupyter_execute``: the build's own copies of the executed notebooks, which no reader gets)."""
     texts = {
         str(rel): site_text(site / rel)
         for rel in (p.relative_to(site) for p in sorted(Path(site).rglob("*")) if p.is_file())
-        if rel.suffix in _TEXT_SUFFIXES and not any(part == "_static" or part[0] == "." for part in rel.parts)
+        if rel.suffix in _TEXT_SUFFIXES
+        and rel.parts[0] != "jupyter_execute"
+        and not any(part == "_static" or part[0] == "." for part in rel.parts)
     }
     found = {frag: [name for name, text in texts.items() if frag in text] for frag in sorted(frags)}
     return {frag: where for frag, where in found.items() if where}
@@ -272,6 +277,11 @@ def build(
     if student and (reuse / "environment.pickle").is_file():
         shutil.rmtree(doctrees, ignore_errors=True)
         shutil.copytree(reuse, doctrees)
+        # the environment as the HTML build left it (make pdf pickles it with its own settings, which
+        # an HTML build would take for a changed configuration, and read every page again)
+        html_env = doctrees / HTML_ENVIRONMENT
+        if html_env.is_file():
+            os.replace(html_env, doctrees / "environment.pickle")
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     command = ["jupyter-book", "build", str(src), "-W", "-n", "--keep-going", "--path-output", str(out)]
     if student:

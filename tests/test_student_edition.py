@@ -12,6 +12,7 @@ unless ``STUDENT_EDITION_OUT`` says otherwise.
 
 import html
 import os
+import pickle
 import re
 import shutil
 import zipfile
@@ -217,6 +218,13 @@ def fixture_builds(tmp_path_factory):
     """The fixture book built in full and as the student edition."""
     tmp = tmp_path_factory.mktemp("student")
     assert se.build(FIXTURE, tmp / "full", student=False) == 0, "the full build of the fixture book failed"
+    # then, as make pdf does after make book, the environment pickled again with another setting of
+    # the LaTeX builder's (sphinx-jupyterbook-latex sets numfig_secnum_depth = 2 for a book in
+    # parts): an HTML build would take it for a changed configuration and read every page again
+    pickled = tmp / "full" / "_build" / ".doctrees" / "environment.pickle"
+    env = pickle.loads(pickled.read_bytes())
+    env.config.numfig_secnum_depth = 2
+    pickled.write_bytes(pickle.dumps(env, pickle.HIGHEST_PROTOCOL))
     reuse = tmp / "full" / "_build" / ".doctrees"
     assert se.main(["--src", str(FIXTURE), "--out", str(tmp / "student"), "--reuse", str(reuse)]) == 0
     return tmp / "full", tmp / "student"
