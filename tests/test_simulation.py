@@ -113,3 +113,17 @@ def test_manoeuvre_helpers(p):
     assert abs(x[-1, PSI] - np.radians(20.0)) < 1e-3 and x[:, DELTA].min() < 0
     with pytest.raises(ValueError, match="one speed"):
         bs.lane_change(p, [4.0, 5.0])
+
+
+def test_a_manoeuvre_that_ends_after_the_simulation_is_refused(p):
+    """lane_change and turn share one body (_manoeuvre): its reference starts at 1 s, so t_end must
+    leave duration seconds after that; the push has no such limit."""
+    for manoeuvre in (bs.lane_change, bs.turn):
+        with pytest.raises(
+            bikelib.errors.ArgumentError, match=r"^t_end = 12: the manoeuvre ends at 1 \+ duration = 21 s"
+        ):
+            manoeuvre(p, 5.0, duration=20.0, t_end=12)
+        t, *_ = manoeuvre(p, 5.0, duration=10.0, t_end=11.0)  # ends with the simulation: accepted
+        assert t[-1] == pytest.approx(11.0)
+    t, x, u = bs.push_recovery(p, 5.0, t_end=0.5)
+    assert t[-1] == pytest.approx(0.5)
