@@ -412,7 +412,7 @@ def site_constants() -> dict[str, object]:
         ``benchmark``: the 26 parameters of :func:`bikelib.parameters.benchmark`;
         ``thesis_table_2``: the thesis' printed stable ranges by rear frame mass
         (:data:`bikelib.thesis.THESIS_TABLE_2`) as ``[[mB, start, end], ...]``;
-        ``mode_colors``: :data:`bikelib.plotting.MODE_COLORS` as ``#rrggbb``;
+        ``mode_colors``: :data:`bikelib.plotting.theme.MODE_COLORS` as ``#rrggbb``;
         ``max_speed``: :data:`bikelib.validation.MAX_SPEED` [m/s];
         ``controls``: the sliders of :data:`bikelib.explorer.CONTROLS`, each
         with its ``default`` (the benchmark's value);
