@@ -105,7 +105,9 @@ RECORDS = [
 
 
 def test_the_records_are_found():
-    assert {"bikelib.stable_speeds.StableSpeedRange", "bikelib.nonlinear.Simulation"} <= set(RECORDS)
+    assert {"bikelib.stable_speeds.StableSpeedRange", "bikelib.nonlinear.simulation.Simulation"} <= set(
+        RECORDS
+    )
 
 
 @pytest.mark.parametrize("name", RECORDS)

@@ -1,5 +1,7 @@
 """The nonlinear Whipple bicycle (bikelib.nonlinear) against the linear benchmark."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -189,7 +191,7 @@ def test_the_derivation_is_kept_between_processes(tmp_path, monkeypatch):
     """derive() writes its result into the cache once and reads it back after; a damaged file is
     derived again and replaced; BIKELIB_CACHE=off neither reads nor writes."""
     model, calls = nl.derive(), []
-    monkeypatch.setattr(nl, "kane_derivation", lambda: calls.append(1) or model)
+    monkeypatch.setattr(nl.derivation, "kane_derivation", lambda: calls.append(1) or model)
     monkeypatch.setenv(nl.CACHE_DIR_ENV, str(tmp_path))
     fresh = nl.derive.__wrapped__  # derive() without its per-process memory
     path = nl.derivation_cache_path()
@@ -205,7 +207,7 @@ def test_the_derivation_is_kept_between_processes(tmp_path, monkeypatch):
     )
     path.write_bytes(b"not a pickle")
     assert fresh().forcing == model.forcing and calls == [1, 1]
-    assert nl.pickle.loads(path.read_bytes()).potential == model.potential, "replaced"
+    assert pickle.loads(path.read_bytes()).potential == model.potential, "replaced"
     path.unlink()
     monkeypatch.setenv(nl.CACHE_ENV, "off")
     assert nl.derivation_cache_path() is None

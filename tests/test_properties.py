@@ -869,6 +869,8 @@ def test_nonlinear_simulate_conserves_energy(p, v, roll, steer, roll_rate, steer
         lambda: nl.simulate(p, v, t, roll=roll, steer=steer, roll_rate=roll_rate, steer_rate=steer_rate),
         "roll",
         "steer",
+        "roll_rate",
+        "steer_rate",
     )
     if isinstance(sim, Refusal):
         return

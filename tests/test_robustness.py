@@ -83,13 +83,13 @@ def test_simulate_never_integrates_through_an_overflow(p):
 
 def test_simulate_checks_the_equations_are_finite(p, monkeypatch):
     """A non-finite right-hand side (from any cause) stops the run with the time and the state."""
-    real = nl._state_derivative
+    real = nl.simulation.unchecked_state_derivative
 
     def poisoned(pv, x, T):
         xd = real(pv, x, T)
         return xd * NAN if np.abs(x[STATE["phi"]]) > 0.01 else xd
 
-    monkeypatch.setattr(nl, "_state_derivative", poisoned)
+    monkeypatch.setattr(nl.simulation, "unchecked_state_derivative", poisoned)
     with (
         within(5),
         pytest.raises(ValueError, match=r"equations of motion are not finite at t = .* s \(phi = "),
