@@ -30,7 +30,7 @@ from scipy.signal import lsim
 from .design import bryson_weights, lqr_gains
 from .errors import ArgumentError, ArgumentTypeError
 from .model import STATE_NAMES, intermediate_quantities, state_matrices
-from .parameters import BenchmarkParameters, check_bicycle
+from .parameters import BenchmarkParameters
 from .validation import MAX_SAMPLES, as_real_array, as_real_scalar, as_speeds, as_times, short_repr
 
 __all__ = [
@@ -104,18 +104,22 @@ def path_matrices(
     >>> A[PATH_STATE["y"]].tolist()
     [0.0, 0.0, 0.0, 0.0, 5.0, 0.0]
     """
-    check_bicycle(p)
     lateral = _check_flag(lateral, "lateral")
-    speeds = as_speeds(v)
-    A4, B4 = state_matrices(p, speeds)
+    A, B = _path_matrices(p, as_speeds(v))  # state_matrices checks the bicycle
     k = _n_states(lateral)
+    return A[..., :k, :k], B[..., :k, :]
+
+
+def _path_matrices(p: BenchmarkParameters, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`path_matrices` with the lateral position, for checked speeds (the bicycle is checked here)."""
+    A4, B4 = state_matrices(p, speeds)
+    k = len(PATH_STATE_NAMES)
     n = _N_BALANCE
     A = np.zeros(speeds.shape + (k, k))
     A[..., :n, :n] = A4
     A[..., _PSI, _DELTA] = speeds * np.cos(p.lam) / p.w
     A[..., _PSI, _DELTA_DOT] = intermediate_quantities(p)["mu"]  # (c/w) cos(lam)
-    if lateral:
-        A[..., _Y, _PSI] = speeds
+    A[..., _Y, _PSI] = speeds
     B = np.zeros(speeds.shape + (k, 2))
     B[..., :n, :] = B4
     return A, B
@@ -237,6 +241,14 @@ def simulate(
     x0 = np.zeros(k) if x0 is None else as_real_array(x0, "x0")
     if x0.shape != (k,):
         raise ArgumentError(f"x0 has shape {x0.shape}: need ({k},), one value per state")
+    return _closed_loop(A, B, K, t, r, x0)
+
+
+def _closed_loop(
+    A: np.ndarray, B: np.ndarray, K: np.ndarray, t: np.ndarray, r: np.ndarray, x0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`simulate` for checked arrays: ``lsim`` of the loop, refused if it overflows."""
+    k = A.shape[-1]
     with np.errstate(all="ignore"):  # overflow is refused below
         _, _, x = lsim((A - B @ K, B @ K, np.eye(k), np.zeros((k, k))), r, t, X0=x0)
         x = np.asarray(x).reshape(t.size, k)
@@ -321,20 +333,33 @@ def path_lqr(
                 f"maxima[{name!r}] = {short_repr(value)}: must be positive (inf: not weighted)"
             )
     torque_max = as_real_scalar(torque_max, "torque_max", positive=True)
-    k = _n_states(_check_flag(lateral, "lateral"))
-    A, B = path_matrices(p, v, lateral)
-    speeds = np.asarray(as_speeds(v))
+    lateral = _check_flag(lateral, "lateral")
+    speeds = as_speeds(v)
+    A, B = _path_matrices(p, speeds)
+    return _path_gains(A, B, speeds, lateral, m, torque_max)
+
+
+def _path_gains(
+    A: np.ndarray,
+    B: np.ndarray,
+    speeds: np.ndarray,
+    lateral: bool,
+    maxima: Mapping[str, float],
+    torque_max: float,
+) -> np.ndarray:
+    """:func:`path_lqr` on the path model's matrices (6 states) at checked ``speeds``, with checked weights."""
+    k = _n_states(lateral)
     what = "heading and the lateral position" if lateral else "heading"
     if np.any(speeds == 0):
         raise ArgumentError(
-            f"v = {short_repr(v)}: at v = 0 the {what} cannot be steered (the path is uncontrollable "
-            "at rest), so no LQR exists; give nonzero speeds"
+            f"v = {short_repr(speeds.tolist())}: at v = 0 the {what} cannot be steered (the path is "
+            "uncontrollable at rest), so no LQR exists; give nonzero speeds"
         )
-    Q = bryson_weights(*(m[name] for name in PATH_STATE_NAMES[:k]))
+    Q = bryson_weights(*(maxima[name] for name in PATH_STATE_NAMES[:k]))
     try:
-        return lqr_gains(A, B[..., 1:], Q, bryson_weights(torque_max))
+        return lqr_gains(A[..., :k, :k], B[..., :k, 1:], Q, bryson_weights(torque_max))
     except ValueError as error:
-        bad_speeds = _failed_systems(str(error), speeds)
+        bad_speeds = _failed_systems(str(error), np.asarray(speeds))
         raise ArgumentError(
             f"v = {bad_speeds}: no stabilising LQR of the path model at this speed with these weights "
             f"(maxima, torque_max); {error}"
@@ -369,12 +394,13 @@ def _run(
     """
     if np.ndim(v) != 0:
         raise ArgumentError(f"v = {short_repr(v)}: a manoeuvre is simulated at one speed (a scalar)")
-    A, B = path_matrices(p, v)
+    speed = as_speeds(v)
     impulse = as_real_scalar(impulse, "impulse")
+    K = None if K is None else as_real_array(K, "K")
+    A, B = _path_matrices(p, speed)  # the one check of the bicycle
     x0 = impulse * B[:, 0]
     if K is None:
-        K = path_lqr(p, v, lateral)
-    K = as_real_array(K, "K")
+        K = _path_gains(A, B, speed, lateral, MAXIMA, TORQUE_MAX)
     if K.shape not in ((5,), (6,), (1, 5), (1, 6)):
         raise ArgumentError(
             f"K has shape {K.shape}: the steer-torque gains are (1, 6) or (6,), or (1, 5) or (5,) "
@@ -383,7 +409,8 @@ def _run(
     K = K.reshape(1, -1)
     if K.shape[1] == _n_states(False):  # no gain on the lateral position
         K = np.concatenate([K, np.zeros((1, 1))], axis=1)
-    x, u = simulate(A, B[:, 1:], K, t, x0=x0, reference=reference)
+    r = np.zeros((t.size, len(PATH_STATE_NAMES))) if reference is None else reference
+    x, u = _closed_loop(A, B[:, 1:], K, t, r, x0)
     return x, u[:, 0]
 
 

@@ -127,3 +127,40 @@ def test_a_manoeuvre_that_ends_after_the_simulation_is_refused(p):
         assert t[-1] == pytest.approx(11.0)
     t, x, u = bs.push_recovery(p, 5.0, t_end=0.5)
     assert t[-1] == pytest.approx(0.5)
+
+
+def counted_checks(monkeypatch) -> list[str]:
+    """Record each check of a bicycle (``"bicycle"``) and each state-space build (``"model"``)."""
+    import sys
+
+    calls: list[str] = []
+    check, build = bikelib.parameters.check_bicycle, bikelib.model.state_matrices
+
+    def counted_check(*args, **kwargs):
+        calls.append("bicycle")
+        return check(*args, **kwargs)
+
+    def counted_build(*args, **kwargs):
+        calls.append("model")
+        return build(*args, **kwargs)
+
+    for name, module in list(sys.modules.items()):
+        if name.startswith("bikelib") and getattr(module, "check_bicycle", None) is check:
+            monkeypatch.setattr(module, "check_bicycle", counted_check)
+        if name.startswith("bikelib") and getattr(module, "state_matrices", None) is build:
+            monkeypatch.setattr(module, "state_matrices", counted_build)
+    return calls
+
+
+@pytest.mark.parametrize("manoeuvre", [bs.lane_change, bs.turn, bs.push_recovery], ids=lambda f: f.__name__)
+def test_a_manoeuvre_checks_the_bicycle_once(p, monkeypatch, manoeuvre):
+    """Validation once per public boundary: a manoeuvre with the default controller builds the
+    path model once and checks the bicycle once (through path_lqr it used to do both twice)."""
+    calls = counted_checks(monkeypatch)
+    manoeuvre(p, 5.0)
+    assert calls == ["model", "bicycle"]
+    # positive control: the counter sees every check, e.g. the model and the gains built apart
+    calls.clear()
+    bs.path_matrices(p, 5.0)
+    bs.path_lqr(p, 5.0)
+    assert calls == ["model", "bicycle"] * 2
