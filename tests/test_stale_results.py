@@ -65,3 +65,9 @@ def test_a_library_change_executes_the_notebooks_again(tmp_path):
     assert f"_images/{images[0].name}" in (book / "_build" / "html" / "counter.html").read_text()
     (book / "requirements.txt").write_text("numpy==2.4.6\n")
     assert build() == 3, "a change to the requirements must execute the notebook again"
+    # a static file alone (the explorer's scripts): copied into the site, nothing executed
+    script, served = book / "static" / "mathjax.js", book / "_build" / "html" / "_static" / "mathjax.js"
+    assert served.read_text() == script.read_text()
+    script.write_text(script.read_text() + "\n// changed\n")
+    assert build() == 3, "a static file is no reason to execute the notebook"
+    assert served.read_text() == script.read_text(), "the site serves the old script"

@@ -9,6 +9,10 @@ Registered in ``_config.yml`` (``sphinx.local_extensions``). It
   change: notebooks execute inline as Sphinx reads them, and Sphinx by itself
   reads again only the pages whose source changed, so without this a change
   to ``bikelib`` would leave the site showing the old library's numbers;
+- writes (without reading) the root page again when a static file (``html_static_path``:
+  the explorer's scripts, the stylesheets) differs from its copy in the
+  site: Sphinx copies the static files only when it writes some page, so a
+  change to a script alone left the site serving the old one;
 - removes thebe (live code, off in this book: ``launch_buttons.thebe``) from
   every page: Jupyter Book always loads sphinx-thebe, whose loader declares
   ``THEBE_JS_URL`` (an unpkg address) twice, a JavaScript error on every page;
@@ -70,6 +74,34 @@ def outdated_notebooks(
     return [doc for doc in env.found_docs if str(env.doc2path(doc)).endswith(".ipynb")]
 
 
+def changed_static_files(app: Sphinx) -> list[str]:
+    """The book's own static files (the relative folders of ``html_static_path``) whose copy in the
+    HTML output is missing or differs. Extensions add absolute folders of theirs, with templates
+    (``*_t``) that are rendered, not copied: they are not the book's."""
+    if app.builder.format != "html":
+        return []
+    out = Path(app.outdir, "_static")
+    changed = []
+    for folder in app.config.html_static_path:
+        if Path(folder).is_absolute():
+            continue
+        source = Path(app.confdir, folder)
+        for path in sorted(source.rglob("*")):
+            if not path.is_file() or path.name.endswith("_t"):
+                continue
+            copy = out / path.relative_to(source)
+            if not copy.is_file() or copy.stat().st_size != path.stat().st_size:
+                changed.append(str(path))
+            elif path.stat().st_mtime > copy.stat().st_mtime and copy.read_bytes() != path.read_bytes():
+                changed.append(str(path))
+    return changed
+
+
+def write_for_static_files(app: Sphinx, env: Any) -> list[str]:
+    """The root page, to be written again (not read: nothing executes) when a static file changed."""
+    return [app.config.root_doc] if changed_static_files(app) else []
+
+
 def _is_thebe(asset: Any) -> bool:
     """True for sphinx-thebe's script, inline configuration or stylesheet."""
     name = getattr(asset, "filename", None) or str(asset)
@@ -108,6 +140,7 @@ def drop_stale_images(app: Sphinx, exception: Exception | None) -> None:
 def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("config-inited", check_mathjax)
     app.connect("env-get-outdated", outdated_notebooks)
+    app.connect("env-updated", write_for_static_files)
     app.connect("html-page-context", drop_thebe, priority=900)
     app.connect("build-finished", drop_source_maps)
     app.connect("build-finished", drop_stale_images)
