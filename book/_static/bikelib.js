@@ -9,6 +9,10 @@
 //                                      real part, then imaginary part (as bikelib.eigenvalues)
 //   bikelib.stableSpeedRange(p)     -> [v_weave, v_capsize] [m/s] (v_capsize may be Infinity),
 //                                      or null if never self-stable (bikelib.stable_speed_range)
+//   bikelib.trackModes(p, speeds)   -> the eigenvalues followed across speed and named (track_modes)
+//   bikelib.geometry(p)             -> the side view's points (bikelib.geometry.bicycle_geometry)
+//   bikelib.view(p, speeds)         -> {modes, stable, geometry}: the three above, the bicycle
+//                                      checked once (what the explorer draws)
 // p has the 26 benchmark parameters by name (SI units, lam in rad). A bicycle that is not
 // physical is refused, by the rules of bikelib.parameters.check_physical (their data generated
 // from the library), with a BikelibError whose .parameter and .rule are those of the library's
@@ -554,13 +558,18 @@
     return intervalsOfRows(hurwitzRows(checkBicycle(p, options)));
   }
 
+  /** The first stable interval of a checked bicycle, or null. */
+  function stableRangeOf(bike) {
+    const intervals = intervalsOfRows(hurwitzRows(bike));
+    return intervals.length ? intervals[0] : null;
+  }
+
   /**
    * The self-stable speed range [v_weave, v_capsize] [m/s] (bikelib.stable_speed_range), exact.
    * @returns {number[] | null} v_capsize is Infinity if stable at every higher speed; null if never stable
    */
   function stableSpeedRange(p, options) {
-    const intervals = stableSpeedIntervals(p, options);
-    return intervals.length ? intervals[0] : null;
+    return stableRangeOf(checkBicycle(p, options));
   }
 
   // -- modes: the eigenvalues followed across speed and named (bikelib.modes.track_modes) ----------
@@ -583,7 +592,11 @@
    *   weave: per speed the pair [[re, im], [re, im]], positive imaginary part first
    */
   function trackModes(p, speeds, options) {
-    const bike = checkBicycle(p, options);
+    return modesOf(checkBicycle(p, options), speeds);
+  }
+
+  /** trackModes of a checked bicycle. */
+  function modesOf(bike, speeds) {
     const list = Array.from(checkSpeeds(speeds));
     if (list.length < 2) throw new Error("speeds: need at least two speeds");
     for (let i = 1; i < list.length; i++) {
@@ -636,6 +649,16 @@
     return model.geometry(checkBicycle(p, options));
   }
 
+  /**
+   * What an explorer draws of a bicycle, the bicycle checked once: its tracked modes over
+   * `speeds`, its self-stable range and its side view (trackModes, stableSpeedRange, geometry).
+   * @returns {{modes: object, stable: number[] | null, geometry: object}}
+   */
+  function view(p, speeds, options) {
+    const bike = checkBicycle(p, options);
+    return { modes: modesOf(bike, speeds), stable: stableRangeOf(bike), geometry: model.geometry(bike) };
+  }
+
   root.bikelib = Object.freeze({
     PARAMETER_NAMES: NAMES,
     BikelibError,
@@ -646,6 +669,7 @@
     stableSpeedIntervals,
     trackModes,
     geometry,
+    view,
     principalMoments: (p, body, options) => principalMoments(checkBicycle(p, options), body),
     matrices: (p, options) => checkedMatrices(checkBicycle(p, options)),
     characteristicPolynomial: (p, options) => polynomialOf(checkBicycle(p, options)),

@@ -396,9 +396,7 @@
       let stable;
       let geo;
       try {
-        modes = lib.trackModes(p, SPEEDS);
-        stable = lib.stableSpeedRange(p);
-        geo = lib.geometry(p);
+        ({ modes, stable, geometry: geo } = lib.view(p, SPEEDS)); // the bicycle checked once
       } catch (e) {
         error.textContent = `This bicycle is refused: ${e.message}`;
         error.hidden = false;

@@ -225,7 +225,8 @@ def python_refusal(values: dict) -> tuple[str, str] | None:
     return None
 
 
-JS_REFUSALS = """(ps) => ps.map((p) => [() => bikelib.eigenvalues(p, [1]), () => bikelib.stableSpeedRange(p)]
+JS_REFUSALS = """(ps) => ps.map((p) => [() => bikelib.eigenvalues(p, [1]), () => bikelib.stableSpeedRange(p),
+    () => bikelib.view(p, [0, 1])]
   .map((f) => { try { f(); return null; } catch (e) { return [e.parameter, e.rule, e.message]; } }))"""
 
 
@@ -310,6 +311,21 @@ def test_the_modes_are_tracked_as_in_the_library_on_200_bicycles(page):
         for k in theirs:
             assert np.all(np.abs(theirs[k] - ours[k]) <= 1e-8 * (1.0 + np.abs(ours[k]))), (k, b)
     assert named >= 0.75 * len(bikes), f"the names are compared on {named} bicycles only"
+
+
+def test_the_explorers_view_is_the_three_answers_from_one_check(page):
+    """bikelib.view, which the explorer draws from, checks the bicycle once and gives exactly what
+    trackModes, stableSpeedRange and geometry give apart (its refusals are compared with the
+    library's in the refusal test above)."""
+    bikes = [b.to_dict() for b in random_bicycles(50, seed=11)]
+    views, apart = page.evaluate(
+        """([ps, v]) => [ps.map((p) => bikelib.view(p, v)),
+            ps.map((p) => ({modes: bikelib.trackModes(p, v), stable: bikelib.stableSpeedRange(p),
+                            geometry: bikelib.geometry(p)}))]""",
+        [bikes, np.linspace(0.0, 10.0, 21).tolist()],
+    )
+    assert views == apart
+    assert sum(v["stable"] is not None for v in views) >= 10, "some of the bicycles are self-stable"
 
 
 def test_names_types_and_speeds_are_checked(page):
