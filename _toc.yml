@@ -57,6 +57,7 @@ parts:
           - file: book/api/javascript
           - file: book/api/thesis
           - file: book/api/notation
+          - file: book/api/tables
           - file: book/api/coursework
           - file: book/api/exercises
       - file: book/references

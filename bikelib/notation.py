@@ -24,6 +24,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from . import tables
 from .errors import ArgumentError
 from .model import INPUT_NAMES, QUANTITY_NAMES, STATE_NAMES
 from .parameters import PARAMETER_NAMES, BenchmarkParameters
@@ -301,9 +302,15 @@ def markdown_table(group: str) -> str:
     >>> print(markdown_table("states").splitlines()[2])
     | $\\phi$ | `phi` | $\\mathrm{rad}$ | lean (roll) angle of the rear frame, positive to the right |
     """
-    rows = ["| symbol | name in `bikelib` | unit | meaning |", "| --- | --- | --- | --- |"]
+    rows = []
     for s in symbols(group):
         unit = latex_unit(s.unit)
-        unit = unit if unit in ("dimensionless", "mixed") else f"${unit}$"
-        rows.append(f"| ${s.symbol}$ | `{s.name}` | {unit} | {s.description} |")
-    return "\n".join(rows)
+        rows.append(
+            [
+                f"${s.symbol}$",
+                f"`{s.name}`",
+                unit if unit in ("dimensionless", "mixed") else f"${unit}$",
+                s.description,
+            ]
+        )
+    return tables.markdown_table(["symbol", "name in `bikelib`", "unit", "meaning"], rows).text
