@@ -36,8 +36,17 @@
     window.addEventListener("resize", soon);
     const mj = window.MathJax;
     if (mj && mj.startup && mj.startup.promise) mj.startup.promise.then(soon);
-    // MathJax may load after this script: look again once the page has settled
-    window.addEventListener("load", () => setTimeout(soon, 300));
+    // MathJax may load after this script: look again once it has typeset the page, and say so
+    // (data-bk-scroll-hints="ready" on <html>, which the layout test waits for)
+    window.addEventListener("load", () => {
+      const typeset = window.MathJax && MathJax.startup && MathJax.startup.promise;
+      Promise.resolve(typeset).then(() =>
+        requestAnimationFrame(() => {
+          mark();
+          document.documentElement.dataset.bkScrollHints = "ready";
+        }),
+      );
+    });
   }
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
   else start();

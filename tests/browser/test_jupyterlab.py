@@ -247,7 +247,23 @@ def run_all_cells(page) -> None:
     """Click Run > Run All Cells, as a reader does."""
     page.click(".lm-MenuBar-itemLabel:text-is('Run')")
     page.click(".lm-Menu-itemLabel:text-is('Run All Cells')")
-    time.sleep(1)
+    time.sleep(0.3)
+
+
+def settled_cells(page, timeout_s: float = 10.0) -> list[dict]:
+    """The cells as :data:`INSPECT` reports them once jupyterlab-myst has rendered the markdown:
+    two reports in a row, 0.4 s apart, that are the same (its {eval}s fill in after the kernel
+    answers); the last report if they never settle within ``timeout_s``."""
+    deadline = time.monotonic() + timeout_s
+    time.sleep(0.4)
+    cells = page.evaluate(INSPECT)
+    while time.monotonic() < deadline:
+        time.sleep(0.4)
+        again = page.evaluate(INSPECT)
+        if again == cells:
+            break
+        cells = again
+    return cells
 
 
 def run_all(browser, url: str, name: str, shot: Path, run_cells: bool = True) -> LabRun:
@@ -271,8 +287,7 @@ def run_all(browser, url: str, name: str, shot: Path, run_cells: bool = True) ->
             page.click(".jp-Dialog .jp-mod-accept")
         page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
         if not run_cells:
-            time.sleep(1.5)  # jupyterlab-myst renders the markdown
-            run.cells = page.evaluate(INSPECT)
+            run.cells = settled_cells(page)
             return run
         run_all_cells(page)
         started = time.monotonic()
@@ -290,10 +305,10 @@ def run_all(browser, url: str, name: str, shot: Path, run_cells: bool = True) ->
                     started = time.monotonic()
                     continue
             # done: every code cell ran, or one failed (Run All stops there),
-            # and the kernel stayed idle for four polls in a row (two seconds)
+            # and the kernel stayed idle for three polls in a row (a second)
             done = all(c["executed"] for c in cells) or any(c["errors"] for c in cells)
             quiet = quiet + 1 if idle and done and not any(c["busy"] for c in cells) else 0
-            if quiet >= 4:
+            if quiet >= 3:
                 break
             if time.monotonic() > deadline:
                 page.screenshot(path=str(shot.with_name(shot.stem + "-timeout.png")), full_page=True)
@@ -304,9 +319,8 @@ def run_all(browser, url: str, name: str, shot: Path, run_cells: bool = True) ->
                     f"{name}: Run All did not finish in {RUN_TIMEOUT_S} s (kernel {status!r}, "
                     f"cells not run {waiting}, busy {busy} of {len(cells)})"
                 )
-            time.sleep(0.5)
-        time.sleep(1.5)  # jupyterlab-myst renders the last markdown cells
-        run.cells = page.evaluate(INSPECT)
+            time.sleep(0.33)
+        run.cells = settled_cells(page)
         run.unresolved = {u for c in run.cells for u in c["unresolved"]}
         page.screenshot(path=str(shot))
     finally:
