@@ -18,6 +18,7 @@ line of every solution of the full book, and a line found fails the command.
 import argparse
 import copy
 import html
+import importlib.util
 import os
 import re
 import shutil
@@ -41,8 +42,20 @@ NOT_BOOK = frozenset(
     "_build bikelib bikelib.egg-info tests benchmarks scripts assignments __pycache__ node_modules".split()
 )
 DEFAULT_OUT = ROOT / "_build" / "student"
-#: The copy of the HTML build's environment that book/_ext/student_edition.py keeps in the doctrees.
-HTML_ENVIRONMENT = "environment-html.pickle"
+
+
+def _extension_module():
+    """book/_ext/student_edition.py, the Sphinx extension that this script switches on (a file of the
+    book, not a package: loaded from its path)."""
+    spec = importlib.util.spec_from_file_location("student_edition_extension", EXTENSION)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+EXTENSION = ROOT / "book" / "_ext" / "student_edition.py"
+#: The copy of the HTML build's environment that the extension keeps in the doctrees.
+HTML_ENVIRONMENT = _extension_module().HTML_ENVIRONMENT
 #: The download of the site (book/_ext/site_download.py), whose notebooks lose their solutions too.
 DOWNLOAD = "bicycle-book-notebooks.zip"
 _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)

@@ -23,7 +23,7 @@ from docutils import nodes
 from sphinx.application import Sphinx
 from sphinx_exercise.nodes import solution_node
 
-#: The copy of the HTML build's environment, in the doctrees (read by scripts/student_edition.py).
+#: The copy of the HTML build's environment, in the doctrees (scripts/student_edition.py reads this name).
 HTML_ENVIRONMENT = "environment-html.pickle"
 #: The tag of a notebook's solution cells (CONTRIBUTING.md); myst-nb gives a cell a class per tag.
 TAG_CLASS = "tag_solution"
