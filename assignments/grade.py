@@ -365,6 +365,13 @@ def hand_marks(table: Path) -> dict[str, dict[str, str]]:
         }
 
 
+def without_cache() -> None:
+    """Start a grading process: the key's derivations there read no cache file (a submission runs as
+    the same user and could have written one). Only the grading processes: the caller keeps its own
+    setting (``make grade`` is a process of its own, a test is not)."""
+    os.environ["BIKELIB_CACHE"] = "off"
+
+
 def grade_class(
     set_name: str,
     folder: Path,
@@ -375,8 +382,6 @@ def grade_class(
 ) -> list[Result]:
     """Grade every submission in ``folder``; write ``out/<set>.csv`` and ``out/<set>/<id>.json``."""
     key.questions(set_name)  # an unknown set fails before any work
-    # the key's own derivations read no cache file: a submission runs as the same user and could write one
-    os.environ["BIKELIB_CACHE"] = "off"
     found = submissions(folder)
     target = Path(out) / f"{set_name}.csv"
     kept = hand_marks(target)  # read before any submission runs: grading again keeps them
@@ -385,7 +390,9 @@ def grade_class(
     kernels = Path(tempfile.mkdtemp(prefix="bikelib-grading-"))
     try:
         kernel_environment(kernels)
-        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        with concurrent.futures.ProcessPoolExecutor(
+            max_workers=workers, mp_context=context, initializer=without_cache
+        ) as pool:
             n = len(found)
             args = ([set_name] * n, found, [form_points] * n, [timeout] * n, [kernels] * n)
             results = list(pool.map(grade_submission, *args))

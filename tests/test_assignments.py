@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import re
 import zipfile
 from pathlib import Path
@@ -229,14 +230,30 @@ def graded_class(assigned, tmp_path_factory):
 
     folder, out = tmp_path_factory.mktemp("submissions"), tmp_path_factory.mktemp("grades")
     expected = _class(assigned, folder, out)
-    started = time.perf_counter()
+    started, setting = time.perf_counter(), os.environ.get("BIKELIB_CACHE")
     # 6 s a cell: a right submission's slowest cell takes about 1 s; the one that hangs and the one
     # that ignores interrupts cost 6 s and 4 x 6 s
     grade.grade_class("stability", folder, out, jobs=2, timeout=6)
     seconds = time.perf_counter() - started
+    assert os.environ.get("BIKELIB_CACHE") == setting, "grading changed the caller's environment"
     with open(out / "stability.csv", encoding="utf-8") as table:
         rows = list(csv.DictReader(table))
     return expected, rows, seconds, out
+
+
+def test_the_grading_processes_read_no_cache(monkeypatch):
+    """The key's derivations in the grading processes read no cache file that a submission could
+    have written; the caller's own setting is left alone (it once stayed off for the whole test run)."""
+    import concurrent.futures
+    import multiprocessing
+
+    monkeypatch.delenv("BIKELIB_CACHE", raising=False)
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(
+        1, mp_context=context, initializer=grade.without_cache
+    ) as pool:
+        assert pool.submit(os.getenv, "BIKELIB_CACHE").result() == "off"
+    assert os.getenv("BIKELIB_CACHE") is None
 
 
 def test_the_class_has_every_kind_of_submission(graded_class):
