@@ -90,6 +90,9 @@ JOBS ?= 2
 # One BLAS thread per test process: on two cores, OpenBLAS's threads fight pytest-xdist's
 # processes (one control.lqr loop took 6.8 s with them, 0.25 s without).
 ONE_THREAD := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
+# Bytecode is cached (__pycache__, ignored by git): a shell that sets PYTHONDONTWRITEBYTECODE would make
+# every test process compile the library and pytest rewrite every test module again (2 s a process).
+unexport PYTHONDONTWRITEBYTECODE
 test: lint $(MATHJAX_STAMP)
 	$(ONE_THREAD) $(BIN)/python -m pytest -rs -n $(JOBS) --dist loadscope
 
