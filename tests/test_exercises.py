@@ -259,6 +259,7 @@ def _book() -> tuple[set[str], str]:
     return labels, "\n".join(solutions)
 
 
+@pytest.mark.slow  # a few seconds: make test runs it, make check does not
 def test_registered_labels_are_exercises_of_the_book():
     labels, _ = _book()
     missing = set(exercises.labels()) - labels

@@ -87,6 +87,7 @@ def test_characteristic_speeds_of_the_benchmark():
     assert abs(cs.v_d - 0.684283) < 1e-6
 
 
+@pytest.mark.slow  # a few seconds: make test runs it, make check does not
 def test_double_root_speed_agrees_with_exact_sympy_discriminant():
     """The discriminant of the exact (rational, lam = pi/10) quartic, to 30 digits."""
     sym = parameter_symbols()

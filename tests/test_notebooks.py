@@ -284,6 +284,7 @@ def test_chapter_files_are_named_by_their_chapter_number():
     assert not wrong, "\n".join(wrong)
 
 
+@pytest.mark.slow  # a few seconds: make test runs it, make check does not
 def test_jupyterlab_and_jupyterlab_myst_declare_each_other_compatible():
     """``jupyter labextension list`` marks an extension built for another JupyterLab 'not compatible'."""
     out = subprocess.run(

@@ -19,6 +19,7 @@ def test_published_weave_and_capsize_speeds():
     assert abs(float(bw) - V_WEAVE_PUB) < 1e-12 and abs(float(bc) - V_CAPSIZE_PUB) < 1e-12
 
 
+@pytest.mark.slow  # a few seconds: make test runs it, make check does not
 def test_scalar_and_batched_entries_agree_with_an_eigenvalue_scan(random_bicycles):
     """Between the exact edges the largest real part has the predicted sign."""
     speeds = np.linspace(0.01, 12.0, 1200)

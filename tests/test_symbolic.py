@@ -153,6 +153,7 @@ def test_is_zero_trig_decides_identities_exactly():
         symbolic.is_zero_trig(sm.sin(x / 2) * sm.cos(x / 2) - sm.sin(x) / 2)
 
 
+@pytest.mark.slow  # a few seconds: make test runs it, make check does not
 def test_is_zero_trig_on_the_benchmark_matrices():
     """Whole entries times sin^2 + cos^2 of the steer axis tilt are themselves; C1 is not symmetric."""
     m = symbolic.symbolic_matrices()
