@@ -107,6 +107,7 @@ INSPECT = """() => {
       collapsed: !!c.querySelector('.jp-InputPlaceholder'),
       openDetails: c.querySelectorAll('details[open]').length,
       details: c.querySelectorAll('details').length,
+      tables: c.querySelectorAll('.jp-OutputArea-output table').length,
       images: c.querySelectorAll('.jp-OutputArea-output img, .jp-OutputArea-output svg, .jp-RenderedSVG, .jp-RenderedImage').length,
       errors: [...c.querySelectorAll('.jp-OutputArea-output')]
         .filter(o => o.dataset.mimeType === 'application/vnd.jupyter.stderr' || o.querySelector('.jp-RenderedText[data-mime-type="application/vnd.jupyter.stderr"]'))
@@ -500,6 +501,20 @@ def open_gates(cells: list[dict], sources) -> list[str]:
     return problems
 
 
+#: A Markdown table's alignment row, as it reads when the table is shown as text.
+PIPE_TABLE = re.compile(r"\|\s*:?-{3,}:?\s*\|")
+
+
+def tables_shown_as_text(cells: list[dict], sources) -> list[str]:
+    """Outputs that show a Markdown table as its pipes (``| a | b |`` over ``|---|---|``)."""
+    return [
+        f"cell {i}: {text[:80]!r}"
+        for i, cell in enumerate(cells)
+        for text in cell["outputsShown"]
+        if PIPE_TABLE.search(text)
+    ]
+
+
 #: What a student must not see after Run All, each found by one detector (and each detector
 #: proved on a planted defect below).
 DETECTORS = {
@@ -507,6 +522,7 @@ DETECTORS = {
     "hidden checks shown": shown_hidden_parts,
     "solution outputs shown without a click": shown_answers,
     "solutions outside a closed gate": open_gates,
+    "tables shown as text": tables_shown_as_text,
 }
 
 
@@ -516,6 +532,21 @@ DETECTORS = {
 def test_a_student_sees_what_the_site_shows(lab_runs, name, what):
     found = DETECTORS[what](lab_runs[name].cells, _source(name))
     assert not found, f"{name}: {what}:\n" + "\n".join(found)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_a_table_a_cell_writes_is_a_table(lab_runs, name):
+    """A cell that writes a table (bikelib.tables.markdown_table, or the notation page's) shows
+    a table in JupyterLab, as on the site."""
+    cells, sources = lab_runs[name].cells, _source(name)
+    writers = [
+        i
+        for i, s in enumerate(sources)
+        if s.cell_type == "code" and "markdown_table(" in s.source and not is_hidden_check(s)
+    ]
+    missing = [f"cell {i}" for i in writers if not cells[i]["tables"]]
+    assert not missing, f"{name}: cells that write a table but show none: {missing}"
 
 
 @pytest.mark.slow
@@ -532,7 +563,7 @@ PLANTED = "planted_defects.ipynb"
 def planted_notebook() -> nbformat.NotebookNode:
     """A notebook with one of each defect that the tests above look for, as a student would see
     it on opening (not run): an {eval} shown as its source, a hidden check's code, a solution's
-    output without a gate, and an exercise without the chapter's numbering."""
+    output without a gate, an exercise without the chapter's numbering, and a table printed as text."""
     from nbformat.v4 import new_code_cell, new_markdown_cell, new_output
 
     return nbformat.v4.new_notebook(
@@ -548,6 +579,13 @@ def planted_notebook() -> nbformat.NotebookNode:
                 metadata={"tags": ["solution"], "jupyter": {"source_hidden": True}},
                 outputs=[new_output("stream", name="stdout", text="42\n")],
                 execution_count=1,
+            ),
+            new_code_cell(
+                "print(table)",
+                outputs=[
+                    new_output("stream", name="stdout", text="| v | stable |\n|---:|---|\n| 5 | yes |\n")
+                ],
+                execution_count=2,
             ),
         ]
     )
@@ -567,4 +605,5 @@ def test_the_detectors_see_planted_defects(lab_browser, lab_url, lab_dir):
         "cell 2: its collapsed first line shows code: 'assert x == 41'",
     ]
     assert shown_answers(cells, nb.cells) == ["cell 4: '42\\n'"]
+    assert tables_shown_as_text(cells, nb.cells) == ["cell 5: '| v | stable |\\n|---:|---|\\n| 5 | yes |\\n'"]
     assert exercise_numbers(cells, nb.cells) == ["1"]  # not "N.1": no numbering cell
