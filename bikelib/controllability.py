@@ -33,7 +33,7 @@ from .model import (
     state_matrices,
 )
 from .parameters import BenchmarkParameters
-from .validation import check_speed_range
+from .validation import check_speed_range, short_repr
 
 __all__ = [
     "SENSORS",
@@ -137,6 +137,15 @@ def output_matrix(sensors: str | Sequence[str] = "delta", n_states: int = 4) -> 
     bikelib.errors.ArgumentError: sensors = 'roll': not one of phi, delta, phi_dot, delta_dot
     """
     rows = [SENSORS[name] for name in _names(sensors, STATE_NAMES, "sensors")]
+    if (
+        isinstance(n_states, bool)
+        or not isinstance(n_states, (int, np.integer))
+        or n_states < len(STATE_NAMES)
+    ):
+        raise ArgumentError(
+            f"n_states = {short_repr(n_states)}: must be an integer of at least {len(STATE_NAMES)} "
+            f"(the sensors measure the states {', '.join(STATE_NAMES)})"
+        )
     return np.eye(n_states)[rows]
 
 

@@ -417,7 +417,14 @@ def closed_loop_eigenvalues(
     [-14.0784, -0.7753, -0.7753, -0.3229]
     """
     A, B = state_matrices(p, as_speeds(speeds, "speeds"))
-    return sorted_eigenvalues(A - input_matrix(B, inputs) @ as_real_array(K, "K"))
+    Bu, K = input_matrix(B, inputs), as_real_array(K, "K")
+    m, n = Bu.shape[-1], np.shape(A)[0] if np.ndim(A) == 3 else None
+    if K.shape not in ((m, 4), (n, m, 4)):
+        choices = (
+            f"({m}, 4) at one speed" if n is None else f"({m}, 4) for every speed, or ({n}, {m}, 4) per speed"
+        )
+        raise ArgumentError(f"K has shape {K.shape}: the gains of {m} input(s) are {choices}")
+    return sorted_eigenvalues(A - Bu @ K)
 
 
 def observer_closed_loop(

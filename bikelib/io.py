@@ -63,6 +63,7 @@ from typing import NamedTuple
 
 from .errors import ArgumentError, ArgumentTypeError, BikelibError
 from .parameters import BICYCLEPARAMETERS_KEYS, BenchmarkParameters
+from .validation import short_repr
 
 __all__ = [
     "from_bicycleparameters",
@@ -284,11 +285,11 @@ def to_bicycleparameters_yaml(
     """
     if not isinstance(p, BenchmarkParameters):
         raise ArgumentTypeError(
-            f"p = {p!r}: must be a BenchmarkParameters (one bicycle), not {type(p).__name__}"
+            f"p = {short_repr(p)}: must be a BenchmarkParameters (one bicycle), not {type(p).__name__}"
         )
     speed = _real("v", v, "m/s")
     if not isinstance(rider, bool):
-        raise ArgumentTypeError(f"rider = {rider!r}: must be True or False")
+        raise ArgumentTypeError(f"rider = {short_repr(rider)}: must be True or False")
     yaml = _import_yaml()
     path = Path(path)
     from . import __version__
@@ -324,7 +325,7 @@ def _to_parameters(values: Mapping[str, object], triangle_tolerance: float) -> B
         if not abs(value - expected) <= REDUNDANT_RTOL * scale:
             fields = {"expected": expected, "scale": scale, "rtol": REDUNDANT_RTOL}
             raise ArgumentError(
-                f"{key} = {value!r} [{rule.unit}] breaks an assumption of the benchmark model: "
+                f"{key} = {short_repr(value)} [{rule.unit}] breaks an assumption of the benchmark model: "
                 f"{rule.assumption.format(**fields)} {rule.tolerance.format(**fields)}"
             )
     return p
@@ -335,10 +336,10 @@ def _real(name: str, value: object, unit: str) -> float:
     nominal = getattr(value, "nominal_value", value)
     if isinstance(nominal, bool) or not isinstance(nominal, numbers.Real):
         raise ArgumentTypeError(
-            f"{name} = {value!r}: must be a real number [{unit}], not {type(nominal).__name__}"
+            f"{name} = {short_repr(value)}: must be a real number [{unit}], not {type(nominal).__name__}"
         )
     if not math.isfinite(nominal):
-        raise ArgumentError(f"{name} = {value!r}: must be finite [{unit}]")
+        raise ArgumentError(f"{name} = {short_repr(value)}: must be finite [{unit}]")
     return float(nominal)
 
 
@@ -361,7 +362,7 @@ def _read(source: object) -> tuple[Mapping[str, object], str | None]:
     if isinstance(parameters, Mapping):
         return _parameter_set(parameters, f"{type(source).__name__}.parameters"), None
     raise ArgumentTypeError(
-        f"source = {source!r}: expected a dict of parameters, an object with a "
+        f"source = {short_repr(source)}: expected a dict of parameters, an object with a "
         "'parameters' dict (a BicycleParameters Bicycle or parameter set), or the "
         "path of a .yml/.yaml or <Name>Benchmark.txt file"
     )
@@ -410,7 +411,7 @@ def _read_yaml(path: Path) -> dict[str, object]:
         kind = data.get("parameterization")
         if kind is not None and str(kind).lower() not in _BENCHMARK_PARAMETERIZATIONS:
             raise ArgumentError(
-                f"{path.name}: parameterization = {kind!r}: only the benchmark's "
+                f"{path.name}: parameterization = {short_repr(kind)}: only the benchmark's "
                 "('benchmark' or 'Meijaard2007') can be read; convert the set to it in "
                 "BicycleParameters first"
             )
@@ -445,7 +446,9 @@ def _read_text(path: Path) -> dict[str, float]:
         name, equals, rhs = (part.strip() for part in content.partition("="))
         where = f"{path.name}, line {number}"
         if not equals or not name or not rhs:
-            raise ArgumentError(f"{where}: {line.strip()!r} is not of the form 'name = value+/-uncertainty'")
+            raise ArgumentError(
+                f"{where}: {short_repr(line.strip())} is not of the form 'name = value+/-uncertainty'"
+            )
         if name in values:
             raise ArgumentError(f"{where}: {name!r} is given a second time")
         nominals = [_nominal_from_text(item.strip(), f"{where} ({name})") for item in rhs.split(",")]
@@ -463,5 +466,7 @@ def _nominal_from_text(text: str, where: str) -> float:
         if len(parts) == 2:
             float(parts[1])
     except ValueError:
-        raise ArgumentError(f"{where}: {text!r} is not a number nor 'value+/-uncertainty'") from None
+        raise ArgumentError(
+            f"{where}: {short_repr(text)} is not a number nor 'value+/-uncertainty'"
+        ) from None
     return nominal

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 
 from .errors import ArgumentError
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch, check_bicycle
-from .validation import as_speeds, check_model_range
+from .validation import as_real_array, as_speeds, check_model_range, short_repr
 
 if TYPE_CHECKING:  # for the hints only: the numeric model imports none of these at run time
     import types
@@ -528,10 +528,15 @@ def first_order_form(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> tuple[np.ndarr
     >>> np.linalg.eigvals(A).imag.round(12).tolist()  # two undamped 2 rad/s oscillators
     [2.0, -2.0, 2.0, -2.0]
     """
-    M, C, K = (np.asarray(x, dtype=float) for x in (M, C, K))
+    # not finite is allowed: state_matrices refuses an overflow by the model's range, naming the bicycle
+    M, C, K = (as_real_array(x, name, finite=False) for x, name in ((M, "M"), (C, "C"), (K, "K")))
     for name, x in (("M", M), ("C", C), ("K", K)):
         if x.shape[-2:] != (2, 2):
             raise ArgumentError(f"{name} has shape {x.shape}: the matrices must be (..., 2, 2)")
+    with np.errstate(all="ignore"):
+        det = M[..., 0, 0] * M[..., 1, 1] - M[..., 0, 1] * M[..., 1, 0]
+    if np.any(det == 0):
+        raise ArgumentError(f"M = {short_repr(M.tolist())}: the mass matrix must be invertible (det M = 0)")
     Minv = np.linalg.inv(M)
     lower_q, lower_qd = -Minv @ K, -Minv @ C
     batch = np.broadcast_shapes(lower_q.shape[:-2], lower_qd.shape[:-2])
@@ -563,6 +568,9 @@ def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
     >>> sorted_eigenvalues(np.diag([2.0, -1.0])).tolist()
     [(-1+0j), (2+0j)]
     """
+    A = as_real_array(A, "A")
+    if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
+        raise ArgumentError(f"A has shape {A.shape}: must be square matrices, (..., k, k)")
     ev = np.linalg.eigvals(A).astype(complex)
     order = np.lexsort((ev.imag, ev.real), axis=-1)
     return np.take_along_axis(ev, order, axis=-1)

@@ -12,6 +12,7 @@ import dataclasses
 import difflib
 import math
 import numbers
+import sys
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
@@ -19,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ArgumentError, ArgumentTypeError, NotPhysicalError
-from .validation import as_real_array
+from .validation import as_real_array, short_repr
 
 __all__ = [
     "BenchmarkParameters",
@@ -231,10 +232,17 @@ class BenchmarkParameters:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
                 raise ArgumentTypeError(
-                    f"{name} = {value!r}: must be a real number, not {type(value).__name__}"
+                    f"{name} = {short_repr(value)}: must be a real number, not {type(value).__name__}"
                 )
-            # Store plain floats so that arithmetic and printing are uniform.
-            object.__setattr__(self, name, float(value))
+            try:  # plain floats, so that arithmetic and printing are uniform
+                object.__setattr__(self, name, float(value))
+            except OverflowError:  # an integer beyond floating point, such as 10**400
+                raise NotPhysicalError(
+                    f"{name} = {short_repr(value)}: must be finite (it is beyond floating point, "
+                    f"{sys.float_info.max:.3g})",
+                    name,
+                    "finite",
+                ) from None
         check_physical(self.to_dict(), self.triangle_tolerance)
 
     def principal_moments(self, body: str) -> tuple[float, float, float]:

@@ -564,7 +564,13 @@ def turn(
     >>> round(float(np.degrees(x[-1, PATH_STATE["psi"]])), 2)
     20.0
     """
-    return _manoeuvre(p, v, K, t_end, dt, False, _PSI, as_real_scalar(heading, "heading"), duration)
+    heading = as_real_scalar(heading, "heading")
+    if not abs(heading) < np.pi / 2:
+        raise ArgumentError(
+            f"heading = {heading!r}: must lie in (-pi/2, pi/2) [rad]; the linear path model is for "
+            "small angles, and a turn of a quarter circle or more leaves it"
+        )
+    return _manoeuvre(p, v, K, t_end, dt, False, _PSI, heading, duration)
 
 
 def push_recovery(

@@ -22,10 +22,10 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import ArgumentError
+from .errors import ArgumentError, ArgumentTypeError
 from .model import characteristic_polynomial, polynomial_of_matrices, state_matrices
-from .parameters import BenchmarkParameters, Bicycle
-from .validation import MAX_SPEED, as_real_array, as_speeds, check_model_range
+from .parameters import BenchmarkParameters, Bicycle, ParameterBatch
+from .validation import MAX_SPEED, as_real_array, as_real_scalar, as_speeds, check_model_range, short_repr
 
 __all__ = [
     "PUBLISHED_STABLE_RANGE",
@@ -161,8 +161,20 @@ def normalised_polynomial(a: np.ndarray) -> np.ndarray:
     >>> bool(np.all(np.sign(n) == np.sign(a)))
     True
     """
+    a = _coefficients(a)
     _, exponent = np.frexp(np.max(np.abs(a), axis=(-2, -1), keepdims=True))
     return np.ldexp(a, -exponent)
+
+
+def _coefficients(a: ArrayLike, name: str = "a") -> np.ndarray:
+    """``a`` as finite coefficients ``a[..., k, j]`` of shape ``S + (5, 5)``, or an error naming it."""
+    arr = as_real_array(a, name)
+    if arr.shape[-2:] != (5, 5):
+        raise ArgumentError(
+            f"{name} has shape {arr.shape}: the coefficients a[..., k, j] of the characteristic "
+            "polynomial are (..., 5, 5), as bikelib.model.characteristic_polynomial gives them"
+        )
+    return arr
 
 
 def hopf_speeds(a: np.ndarray) -> np.ndarray:
@@ -191,7 +203,7 @@ def hopf_speeds(a: np.ndarray) -> np.ndarray:
     >>> [round(float(v), 6) for v in speeds[np.isfinite(speeds)]]
     [4.292383]
     """
-    return np.sqrt(_quadratic_roots(_hurwitz_rows(a)[..., 4, :]))
+    return np.sqrt(_quadratic_roots(_hurwitz_rows(_coefficients(a))[..., 4, :]))
 
 
 def _hurwitz_rows(a: np.ndarray) -> np.ndarray:
@@ -339,6 +351,7 @@ def stable_intervals_of_matrices(
     >>> stable_intervals_of_matrices(M, -C1, K0, K2, 9.81)  # damping reversed: never stable
     []
     """
+    g = as_real_scalar(g, "g", positive=True)  # gravity pulls down: a g <= 0 has no self-stability to find
     return _intervals(_hurwitz_rows(normalised_polynomial(polynomial_of_matrices(M, C1, K0, K2, g))))
 
 
@@ -367,6 +380,11 @@ def stable_speed_range(p: BenchmarkParameters) -> StableSpeedRange | None:
     >>> stable_speed_range(benchmark().replace(c=-0.08)) is None
     True
     """
+    if isinstance(p, ParameterBatch):
+        raise ArgumentTypeError(
+            f"p = {short_repr(p)}: stable_speed_range takes one bicycle; for a batch of bicycles use "
+            "bikelib.stable_speeds.stable_range_batch(p)"
+        )
     intervals = stable_speed_intervals(p)
     return intervals[0] if intervals else None
 

@@ -10,6 +10,7 @@ parameters (:func:`bikelib.parameters.check_physical`).
 from __future__ import annotations
 
 import math
+import reprlib
 from collections.abc import Mapping
 from typing import Protocol
 
@@ -427,6 +428,10 @@ def short_repr(value: object) -> str:
     '[0.0, nan, 2.0]'
     >>> short_repr(np.arange(100.0))
     'array of shape (100,) [0, 1, ..., 98, 99]'
+    >>> short_repr(list(range(10**6)))  # bounded, whatever the size or depth
+    '[0, 1, 2, 3, 4, 5, ...]'
+    >>> short_repr(10**400)
+    '<an integer of about 401 digits>'
     """
     if isinstance(value, np.ndarray):
         if value.size <= 6:
@@ -437,5 +442,27 @@ def short_repr(value: object) -> str:
             )
             text = f"array of shape {value.shape} " + " ".join(body.split())
     else:
-        text = repr(value)
+        text = _SHORT.repr(value)
     return text if len(text) <= 80 else text[:77] + "..."
+
+
+class _ShortRepr(reprlib.Repr):
+    """``reprlib``'s bounded ``repr``: at most 6 items of a container, 3 levels deep, strings and
+    other objects cut to about 70 characters, so that a huge or self-similar value (a YAML alias
+    bomb) costs microseconds to show; an integer too long to print is shown by its size."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.maxlevel = 3
+        self.maxtuple = self.maxlist = self.maxarray = self.maxdict = 6
+        self.maxset = self.maxfrozenset = self.maxdeque = 6
+        self.maxstring = self.maxother = 70
+        self.maxlong = 70
+
+    def repr_int(self, x: int, level: int) -> str:
+        if x.bit_length() > 1000:  # past about 300 digits, printing it would take long (or be refused)
+            return f"<an integer of about {int(x.bit_length() * 0.30103) + 1} digits>"
+        return super().repr_int(x, level)
+
+
+_SHORT = _ShortRepr()

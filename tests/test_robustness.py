@@ -703,3 +703,81 @@ def test_speeds_are_named_speeds(call):
         call([[1.0, 2.0]])
     with pytest.raises(ValueError, match=r"^speeds = \[1.0, nan\]: must be finite"):
         call([1.0, math.nan])
+
+
+# -- issue 23: every message bounded, no raw error --------------------------------------------
+
+
+def _nested(depth: int, width: int = 9) -> list:
+    """A list nested ``depth`` levels, ``width`` items each: shared, as a YAML alias bomb builds it
+    (width**depth leaves, but only ``depth`` distinct lists)."""
+    value: list = [1] * width
+    for _ in range(depth):
+        value = [value] * width
+    return value
+
+
+@pytest.mark.parametrize(
+    "value",
+    [_nested(9), list(range(10**6)), "x" * 10**7, 10**400, 10**100_000, {str(k): k for k in range(10**5)}],
+    ids=["alias bomb", "long list", "long text", "huge int", "int beyond str", "big dict"],
+)
+def test_a_refused_value_is_shown_short_whatever_its_size(value):
+    from bikelib.validation import short_repr
+
+    with within(1):
+        text = short_repr(value)
+    assert len(text) <= 80, text
+
+
+def test_a_yaml_alias_bomb_is_refused_at_once(tmp_path):
+    """A BicycleParameters file whose ``w`` is an alias bomb (9**9 leaves) is refused by name in
+    well under a second; the message once printed the whole value and hung."""
+    import yaml
+
+    from bikelib import io
+
+    good = tmp_path / "good.yml"
+    io.to_bicycleparameters_yaml(bikelib.benchmark(), good, 5.0)
+    data = yaml.safe_load(good.read_text())
+    anchors = ["&x0 [1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    anchors += [f"&x{k} [" + ", ".join([f"*x{k - 1}"] * 9) + "]" for k in range(1, 9)]
+    lines = ["description: [" + ", ".join(anchors) + "]", f"parameterization: {data['parameterization']}"]
+    lines += ["values:"] + [f"  {k}: " + ("*x8" if k == "w" else repr(v)) for k, v in data["values"].items()]
+    bomb = tmp_path / "bomb.yml"
+    bomb.write_text("\n".join(lines) + "\n")
+    with within(2), pytest.raises(bikelib.errors.ArgumentTypeError, match=r"bomb\.yml: w = \[\[\[") as caught:
+        io.from_bicycleparameters(bomb)
+    assert len(str(caught.value)) < 200
+
+
+M_B, C1_B, K0_B, K2_B = bikelib.canonical_matrices(bikelib.benchmark())
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda p: p.replace(mB=10**400), "NotPhysicalError", r"mB = <an integer of about 401 digits>: must be finite"),
+        (lambda p: bikelib.model.first_order_form(np.zeros((2, 2)), np.eye(2), np.eye(2)), "ArgumentError", r"M = .*must be invertible"),
+        (lambda p: bikelib.model.sorted_eigenvalues(np.full((4, 4), np.nan)), "ArgumentError", r"A = .*must be finite"),
+        (lambda p: bikelib.model.sorted_eigenvalues(np.ones((4, 3))), "ArgumentError", r"A has shape \(4, 3\): must be square"),
+        (lambda p: stable_speeds.hopf_speeds([1, 2]), "ArgumentError", r"a has shape \(2,\): the coefficients"),
+        (lambda p: stable_speeds.normalised_polynomial(np.zeros(5)), "ArgumentError", r"a has shape \(5,\)"),
+        (lambda p: controllability.output_matrix("delta", n_states=0), "ArgumentError", r"n_states = 0: must be an integer of at least 4"),
+        (lambda p: design.closed_loop_eigenvalues(p, 5.0, np.zeros((3, 3))), "ArgumentError", r"K has shape \(3, 3\): the gains of 1 input\(s\) are \(1, 4\) at one speed"),
+        (lambda p: design.closed_loop_eigenvalues(p, [4.0, 5.0], np.zeros((3, 1, 4))), "ArgumentError", r"or \(2, 1, 4\) per speed"),
+        (lambda p: stable_speeds.stable_intervals_of_matrices(M_B, C1_B, K0_B, K2_B, g=-9.81), "ArgumentError", r"g = -9.81: must be positive"),
+        (lambda p: bs.turn(p, 5.0, heading=10.0), "ArgumentError", r"heading = 10.0: must lie in \(-pi/2, pi/2\)"),
+        (lambda p: bikelib.stable_speed_range(p.vary(mB=[50.0, 85.0])), "ArgumentTypeError", r"takes one bicycle; for a batch .*stable_range_batch"),
+    ],
+    ids=[
+        "mB=10**400", "singular M", "nan A", "non-square A", "hopf_speeds([1, 2])", "normalised_polynomial(zeros(5))",
+        "output_matrix n_states=0", "K of another shape", "K schedule of another length", "g < 0",
+        "turn of 10 rad", "stable_speed_range of a batch",
+    ],
+)  # fmt: skip
+def test_bad_input_gets_the_librarys_error_naming_it(p, call, error, message):
+    """Each of these raised a raw OverflowError, LinAlgError, IndexError, AxisError or numpy's
+    "truth value is ambiguous", or (g, the heading) answered in silence."""
+    with within(2), pytest.raises(getattr(bikelib.errors, error), match=message):
+        call(p)

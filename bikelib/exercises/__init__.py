@@ -268,6 +268,8 @@ def _fmt(value: np.ndarray, unit: str) -> str:
 
 
 def _shown(value: object) -> str:
+    if isinstance(value, (str, bytes)) and len(value) > _SHOWN:
+        value = value[:_SHOWN]  # a huge text is never copied whole into a message
     text = repr(value)
     return text if len(text) <= _SHOWN else text[: _SHOWN - 3] + "..."
 
