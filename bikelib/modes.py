@@ -17,7 +17,7 @@ The self-stable speed range itself is :mod:`bikelib.stable_speeds`.
 from __future__ import annotations
 
 import itertools
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -33,7 +33,7 @@ from .model import (
 )
 from .parameters import BenchmarkParameters
 from .stable_speeds import hopf_speeds, normalised_polynomial, stable_speed_range
-from .validation import MAX_SPEED, as_real_array, as_speeds, short_repr
+from .validation import MAX_SAMPLES, MAX_SPEED, as_real_array, as_speeds, short_repr
 
 __all__ = [
     "MODE_LABELS",
@@ -468,6 +468,42 @@ def mode_shapes(p: BenchmarkParameters, speeds: ArrayLike) -> ModeShapes:
     return ModeShapes(tm, vectors)
 
 
+#: How many times :func:`free_response` exponentiates at once (about 20 MB of work arrays).
+_TIMES_AT_ONCE = 50_000
+#: Block length of the recurrence on an even grid: x[j B + i] = E^i (E^B)^j x0.
+_BLOCK = 1024
+
+
+def _propagate(A: np.ndarray, x0: np.ndarray, times: np.ndarray, expm: Any) -> np.ndarray:
+    """``expm(A t) x0`` at each time, in bounded memory.
+
+    On an even grid from 0 (``np.linspace(0, T, n)``, the usual case) one exponential
+    ``E = expm(A dt)`` is raised to powers in blocks, ``x[j B + i] = E^i (E^B)^j x0``: a
+    million times take well under a second. Any other grid is exponentiated time by time, in
+    chunks.
+    """
+    n = times.size
+    step = np.diff(times)
+    if n > _BLOCK and times[0] == 0.0 and np.ptp(step) <= 64 * np.finfo(float).eps * abs(times[-1]):
+        dt = (times[-1] - times[0]) / (n - 1)
+        powers = np.empty((_BLOCK, 4, 4))
+        powers[0] = np.eye(4)
+        E = expm(A * dt)
+        for i in range(1, _BLOCK):
+            powers[i] = powers[i - 1] @ E
+        jump = powers[-1] @ E  # E^B
+        bases = np.empty((-(-n // _BLOCK), 4))
+        bases[0] = x0
+        for j in range(1, bases.shape[0]):
+            bases[j] = jump @ bases[j - 1]
+        return np.einsum("bik,jk->jbi", powers, bases).reshape(-1, 4)[:n]
+    x = np.empty((n, 4))
+    for start in range(0, n, _TIMES_AT_ONCE):
+        chunk = times[start : start + _TIMES_AT_ONCE]
+        x[start : start + chunk.size] = expm(A * chunk[:, None, None]) @ x0
+    return x
+
+
 def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike) -> np.ndarray:
     r"""The motion of the uncontrolled bicycle from an initial state: :math:`x(t) = e^{At} x_0`.
 
@@ -481,7 +517,10 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
         Initial state ``(phi, delta, phi_dot, delta_dot)`` [rad, rad, rad/s,
         rad/s]; a small lateral push is an initial roll rate.
     t
-        Times [s], 1-D, finite.
+        Times [s], 1-D, finite, at most :data:`bikelib.validation.MAX_SAMPLES`. An even grid
+        from 0 of more than 1024 times (``np.linspace(0, T, n)``) is computed from one
+        exponential raised to powers: a million times in a fraction of a second, equal to the
+        exponential at each time to about 1e-10 relative.
 
     Returns
     -------
@@ -517,9 +556,11 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
     times = as_real_array(t, "t")
     if times.ndim != 1:
         raise ArgumentError(f"t has shape {times.shape}: times must be a finite 1-D array [s]")
+    if times.size > MAX_SAMPLES:
+        raise ArgumentError(f"t has {times.size} times: at most MAX_SAMPLES = {MAX_SAMPLES} per response")
     A, _ = state_matrices(p, speed)
     with np.errstate(over="ignore", invalid="ignore"):  # refused below, by name
-        x = expm(A * times[:, None, None]) @ state
+        x = _propagate(A, state, times, expm)
     bad = ~np.all(np.isfinite(x), axis=-1)
     if np.any(bad):
         k = int(np.argmax(bad))

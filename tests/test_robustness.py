@@ -781,3 +781,26 @@ def test_bad_input_gets_the_librarys_error_naming_it(p, call, error, message):
     "truth value is ambiguous", or (g, the heading) answered in silence."""
     with within(2), pytest.raises(getattr(bikelib.errors, error), match=message):
         call(p)
+
+
+def test_a_long_free_response_finishes_or_is_refused_at_once(p):
+    """A million even times take a fraction of a second and agree with the exponential at each
+    time; more than MAX_SAMPLES are refused by name (ten million ran for minutes)."""
+    from scipy.linalg import expm
+
+    t, x0 = np.linspace(0.0, 5.0, 10**6), np.array([0.01, 0.0, 0.1, 0.0])
+    with within(10):
+        x = modes.free_response(p, 3.0, x0, t)
+    A, _ = bikelib.state_matrices(p, 3.0)
+    some = np.r_[0:3, 1023:1027, 500_000, 10**6 - 1]
+    exact = expm(A * t[some][:, None, None]) @ x0
+    assert np.abs(x[some] - exact).max() <= 1e-9 * np.abs(exact).max()
+    uneven = np.sort(np.random.default_rng(1).uniform(0.0, 5.0, 2000))
+    np.testing.assert_allclose(
+        modes.free_response(p, 3.0, x0, uneven), expm(A * uneven[:, None, None]) @ x0, rtol=1e-12, atol=1e-15
+    )
+    with (
+        within(2),
+        pytest.raises(bikelib.errors.ArgumentError, match=r"t has 10000000 times: at most MAX_SAMPLES"),
+    ):
+        modes.free_response(p, 3.0, x0, np.linspace(0.0, 5.0, 10**7))
