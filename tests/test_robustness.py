@@ -112,9 +112,10 @@ def test_simulate_a_long_run_ends(p):
         sim = nl.simulate(
             p, 2.0, [0.0, 1e6], roll_rate=0.01, fall_angle=0.5
         )  # below the stable range: it falls
-    assert sim.fell and sim.t[-1] < 60 and np.all(np.isfinite(sim.x))
-    with within(20), pytest.raises(ValueError, match=r"at t = 2.3\d* s .* kinematic singularity"):
-        nl.simulate(p, 2.0, [0.0, 1e6], roll_rate=0.01)  # it steers past 90 degrees before rolling 60
+    assert sim.fell and sim.fall == "roll" and sim.t[-1] < 60 and np.all(np.isfinite(sim.x))
+    with within(20):  # it steers past 90 degrees before rolling 60: a fall too (it once was refused)
+        sim = nl.simulate(p, 2.0, [0.0, 1e6], roll_rate=0.01)
+    assert sim.fell and sim.fall == "steer" and sim.t.tolist() == [0.0]
 
 
 # -- nonlinear: fallen and impossible starts ----------------------------------------------------
@@ -431,17 +432,11 @@ def test_simulate_stops_at_the_kinematic_singularity():
     rolling constraints, and the energy jumped by 0.09 J (1e-5 of it) in one step, silently."""
     p = bikelib.benchmark().replace(w=0.6375, g=19.62, zB=-1.8, mB=170.0, xH=0.45)
     t = np.linspace(0.0, 0.1875, 5)
-    with (
-        within(10),
-        pytest.raises(
-            ValueError,
-            match=r"at t = 0.1874\d* s \(roll = .*, steer = 1.63\d* rad\) the "
-            r"bicycle reaches a kinematic singularity of the rolling constraints",
-        ),
-    ):
-        nl.simulate(p, -2.0, t, steer=0.25)
-    sim = nl.simulate(p, -2.0, t[:4], steer=0.25)  # up to the singularity: energy conserved
-    e = nl.energy(p, sim.x)
+    with within(10):
+        sim = nl.simulate(p, -2.0, t, steer=0.25)  # the steer reaches the singularity at 0.1874 s
+    assert sim.fell and sim.fall == "steer" and sim.t.tolist() == t[:4].tolist()
+    assert abs(sim.steer[-1]) < np.pi / 2 < 1.6  # the last output before it
+    e = nl.energy(p, sim.x)  # up to the singularity: energy conserved
     assert np.ptp(e) < 1e-10 * e[0]
 
 

@@ -53,11 +53,16 @@ class Simulation:
     speed
         Forward speed of the rear contact [m/s], shape ``(n,)``.
     fell
-        Whether the roll angle reached ``fall_angle`` (the run stops there).
+        Whether the bicycle fell: the run stopped early, at the fall (see ``fall``).
     max_ground_gap
         Largest height of the front contact above or below the ground over
         the run [m]: the drift of the holonomic constraint, which the
         integration does not enforce.
+    fall
+        What ended the run early: ``"roll"``, the roll reached ``fall_angle``; ``"steer"``, the
+        front wheel turned across the rear frame's heading, the kinematic singularity of the
+        rolling constraints past which the model cannot go (a bicycle that falls slowly often
+        steers there first); ``None`` if the run went to its end.
 
     Examples
     --------
@@ -77,6 +82,7 @@ class Simulation:
     speed: np.ndarray
     fell: bool
     max_ground_gap: float
+    fall: str | None = None
 
     @property
     def roll(self) -> np.ndarray:
@@ -323,7 +329,9 @@ def simulate(
     -------
     Simulation
         The times, states and forward speeds of the run, up to the fall if
-        the bicycle fell.
+        the bicycle fell: when the roll reaches ``fall_angle``, or the steer the
+        kinematic singularity of the rolling constraints (``Simulation.fall``
+        says which).
 
     Raises
     ------
@@ -335,10 +343,8 @@ def simulate(
         cannot meet the tolerances, or needs more than ``max_steps`` steps;
         if a roll, steer or rear wheel rate exceeds ``2 MAX_SPEED / min(rR, rF)``
         (points of the bicycle faster than about 2000 m/s: beyond the model's
-        range, see :data:`bikelib.validation.MAX_SPEED`);
-        if the motion reaches a kinematic singularity of the rolling
-        constraints (a steer near 90 degrees, where the yaw and pitch rates
-        are not determined), naming the time, roll and steer.
+        range, see :data:`bikelib.validation.MAX_SPEED`); if it starts at the
+        kinematic singularity of the rolling constraints.
     TypeError
         For an argument of the wrong kind (a ``torques`` that is not
         callable, or that returns no numbers).
@@ -377,14 +383,6 @@ def simulate(
             rtol=rtol,
             atol=atol,
         )
-    if sol.status == 1 and sol.t_events[1].size:
-        at, x_at = float(sol.t_events[1][0]), sol.y_events[1][0]
-        raise ArgumentError(
-            f"t = {short_repr(t)}: at t = {at:.6g} s (roll = {x_at[STATE['phi']]:.6g}, steer = "
-            f"{x_at[STATE['delta']]:.6g} rad) the bicycle reaches a kinematic singularity of the rolling "
-            "constraints (the front wheel turned across the rear frame's heading: the yaw and pitch rates "
-            "are not determined), where the model cannot go on; simulate up to an earlier time"
-        )
     if sol.status < 0:
         raise ArgumentError(
             f"rtol = {rtol!r}, atol = {atol!r}: the integrator cannot meet these tolerances "
@@ -398,4 +396,5 @@ def simulate(
         speed=forward_speed(p, x),
         fell=bool(sol.status == 1),
         max_ground_gap=float(np.max(np.abs(ground_gap(pv, x)))),
+        fall=None if sol.status != 1 else "steer" if sol.t_events[1].size else "roll",
     )
