@@ -30,6 +30,8 @@ EXERCISE = "exercise"
 #: Where the API's entries live (only on the site), and how their ids begin.
 API_PAGES = "%book/api/"
 API_ENTRY = "bikelib."
+#: How the ids of the API's modules begin (a package's page refers to its modules).
+API_MODULE = "module-bikelib."
 
 
 def number_exercises_by_chapter(app: Sphinx, env: Any) -> list[str]:
@@ -52,7 +54,7 @@ def api_references_as_code(app: Sphinx, doctree: nodes.document, docname: str) -
     for ref in list(doctree.findall(nodes.reference)):
         uri, target = ref.get("refuri", ""), ref.get("refid", "")
         # to another page (%docname#id), or within an API page itself (the entry's own id)
-        if (uri.startswith(API_PAGES) and "#" in uri) or target.startswith(API_ENTRY):
+        if (uri.startswith(API_PAGES) and "#" in uri) or target.startswith((API_ENTRY, API_MODULE)):
             ref.replace_self(ref.children)
 
 
