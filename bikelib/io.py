@@ -53,13 +53,14 @@ bikelib.errors.ArgumentError: IRzz = 0.07 [kg m^2] breaks an assumption of the b
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 import os
 import types
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from .errors import ArgumentError, ArgumentTypeError, BikelibError
 from .parameters import BICYCLEPARAMETERS_KEYS, BenchmarkParameters
@@ -70,7 +71,12 @@ __all__ = [
     "bicycleparameters_speed",
     "to_bicycleparameters_yaml",
     "REDUNDANT_RTOL",
+    "MAX_FILE_BYTES",
 ]
+
+#: The largest parameter file read [bytes]: BicycleParameters' sets are a few kilobytes, and a
+#: larger file is refused before it is read.
+MAX_FILE_BYTES = 1_000_000
 
 #: Relative tolerance of the checks of the redundant keys.
 REDUNDANT_RTOL = 1e-9
@@ -261,7 +267,8 @@ def to_bicycleparameters_yaml(
     p
         The bicycle.
     path
-        The file to write (overwritten if it exists).
+        The file to write (overwritten if it exists), ending in ``.yml`` or
+        ``.yaml``: the suffixes that :func:`from_bicycleparameters` reads as YAML.
     v
         Forward speed [m/s] stored with the set: BicycleParameters' models
         use it as their default speed.
@@ -292,6 +299,11 @@ def to_bicycleparameters_yaml(
         raise ArgumentTypeError(f"rider = {short_repr(rider)}: must be True or False")
     yaml = _import_yaml()
     path = Path(path)
+    if path.suffix.lower() not in (".yml", ".yaml"):
+        raise ArgumentError(
+            f"path = {short_repr(str(path))}: a YAML set must end in .yml or .yaml (a file ending in "
+            f"{path.suffix or 'nothing'} would not be read back as YAML)"
+        )
     from . import __version__
 
     data = {
@@ -397,8 +409,9 @@ def _import_yaml() -> types.ModuleType:
 def _read_yaml(path: Path) -> dict[str, object]:
     """A YAML set: flat, or parameters under ``values:`` beside metadata."""
     yaml = _import_yaml()
+    text = _file_text(path)
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = yaml.load(text, Loader=_strict_loader(yaml))  # noqa: S506 (a SafeLoader, stricter)
     except yaml.YAMLError as err:
         raise ArgumentError(f"{path.name}: not valid YAML: {err}") from None
     if not isinstance(data, Mapping):
@@ -426,6 +439,62 @@ def _read_yaml(path: Path) -> dict[str, object]:
     return {str(k): _yaml_number(v) for k, v in data.items()}
 
 
+def _file_text(path: Path) -> str:
+    """The text of a parameter file: at most :data:`MAX_FILE_BYTES`, UTF-8 with or without a
+    byte-order mark; anything else is refused, naming the file."""
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise ArgumentError(
+            f"{path.name} has {size} bytes: a parameter set has at most MAX_FILE_BYTES = {MAX_FILE_BYTES}"
+        )
+    data = path.read_bytes()
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise ArgumentError(
+            f"{path.name}: not UTF-8 text (byte {err.start} is {data[err.start]:#04x}); save it as UTF-8"
+        ) from None
+
+
+#: YAML 1.2's decimal numbers: the only plain scalars read as numbers (YAML 1.1, PyYAML's
+#: default, also reads 1:25 as 85 in base 60, and 010 as octal).
+_YAML_FLOAT = (
+    r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$|^[-+]?\.(inf|Inf|INF)$|^\.(nan|NaN|NAN)$"
+)
+_YAML_INT = r"^[-+]?[0-9]+$"
+
+
+@functools.cache
+def _strict_loader(yaml: types.ModuleType) -> type:
+    """PyYAML's SafeLoader, read as a careful tool reads a parameter set: a key given twice in
+    a mapping is refused (as the .txt reader refuses a name twice), and only decimal numbers are
+    numbers."""
+    import re
+
+    safe: Any = yaml.SafeLoader  # yaml is the module PyYAML, imported when needed
+
+    class StrictLoader(safe):
+        def construct_mapping(self, node: Any, deep: bool = False) -> dict[Any, Any]:
+            seen: set[object] = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=deep)
+                if key in seen:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"{short_repr(key)} is given a second time", key_node.start_mark
+                    )
+                seen.add(key)
+            return super().construct_mapping(node, deep=deep)
+
+    numbers = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")
+    StrictLoader.yaml_implicit_resolvers = {
+        first: [(tag, regexp) for tag, regexp in resolvers if tag not in numbers]
+        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+    StrictLoader.add_implicit_resolver(numbers[1], re.compile(_YAML_FLOAT), list("-+0123456789."))
+    StrictLoader.add_implicit_resolver(numbers[0], re.compile(_YAML_INT), list("-+0123456789"))
+    return StrictLoader
+
+
 def _yaml_number(value: object) -> object:
     """``value``, or the float a YAML 1.1 string like ``'1e-3'`` spells."""
     if isinstance(value, str):
@@ -439,7 +508,7 @@ def _yaml_number(value: object) -> object:
 def _read_text(path: Path) -> dict[str, float]:
     """A ``<Name>Benchmark.txt`` file: ``name = value[+/-uncertainty][, value...]`` per line."""
     values: dict[str, float] = {}
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    for number, line in enumerate(_file_text(path).splitlines(), start=1):
         content = line.split("#", 1)[0].strip()
         if not content:
             continue

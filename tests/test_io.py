@@ -15,7 +15,10 @@ import numpy as np
 import pytest
 import yaml
 
+import bikelib
 from bikelib import BenchmarkParameters, benchmark, canonical_matrices
+from bikelib import io as bio
+from bikelib.errors import ArgumentError, BikelibError
 from bikelib.io import (
     BICYCLEPARAMETERS_KEYS,
     bicycleparameters_speed,
@@ -402,3 +405,57 @@ def test_the_foreign_keys_are_the_checked_ones_and_the_speed():
     from bikelib import io, parameters
 
     assert set(parameters.BICYCLEPARAMETERS_KEYS) == set(io._REDUNDANT) | {"v"}
+
+
+# -- files read as a careful tool reads them (issue 23) ------------------------------------------
+
+
+@pytest.fixture
+def written(tmp_path):
+    """The benchmark written as a YAML set, and its text."""
+    path = bio.to_bicycleparameters_yaml(bikelib.benchmark(), tmp_path / "good.yml", 5.0)
+    return path, path.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize(
+    ("name", "edit", "message"),
+    [
+        ("dup.yml", lambda t: t.replace("  mB: 85.0\n", "  mB: 85.0\n  mB: 200.0\n"), r"dup\.yml: not valid YAML: 'mB' is given a second time"),
+        ("sexagesimal.yml", lambda t: t.replace("  mB: 85.0\n", "  mB: 1:25\n"), r"sexagesimal\.yml: mB = '1:25': must be a real number"),
+        ("octal.yml", lambda t: t.replace("  mB: 85.0\n", "  mB: 0o125\n"), r"octal\.yml: mB = '0o125': must be a real number"),
+    ],
+    ids=["a key twice", "base 60", "octal"],
+)  # fmt: skip
+def test_a_yaml_set_is_read_strictly(tmp_path, written, name, edit, message):
+    path = tmp_path / name
+    path.write_text(edit(written[1]), encoding="utf-8")
+    with pytest.raises(BikelibError, match=message):
+        bio.from_bicycleparameters(path)
+
+
+def test_decimal_numbers_and_a_byte_order_mark_are_read(tmp_path, written):
+    path = tmp_path / "forms.yml"
+    text = written[1].replace("  mB: 85.0\n", "  mB: 8.5e1\n").replace("  mH: 4.0\n", "  mH: 4\n")
+    path.write_text("\ufeff" + text, encoding="utf-8")
+    assert bio.from_bicycleparameters(path) == bikelib.benchmark()
+    txt = tmp_path / "BomBenchmark.txt"
+    lines = [f"{k} = {v!r}" for k, v in bikelib.benchmark().to_dict().items()]
+    txt.write_text("\ufeff" + "\n".join(lines) + "\n", encoding="utf-8")
+    assert bio.from_bicycleparameters(txt) == bikelib.benchmark()
+
+
+def test_another_encoding_or_a_huge_file_is_refused_naming_the_file(tmp_path, written):
+    latin = tmp_path / "latin.yml"
+    latin.write_bytes(written[1].replace("Written", "Écrit").encode("latin-1"))
+    with pytest.raises(ArgumentError, match=r"latin\.yml: not UTF-8 text \(byte \d+ is 0xc9\)"):
+        bio.from_bicycleparameters(latin)
+    huge = tmp_path / "huge.yml"
+    huge.write_text("# a comment\n" * 100_000)
+    with pytest.raises(ArgumentError, match=r"huge\.yml has 1200000 bytes: .* MAX_FILE_BYTES = 1000000"):
+        bio.from_bicycleparameters(huge)
+
+
+def test_writing_refuses_a_suffix_that_is_not_read_back_as_yaml(tmp_path):
+    with pytest.raises(ArgumentError, match=r"a YAML set must end in \.yml or \.yaml .* ending in \.txt"):
+        bio.to_bicycleparameters_yaml(bikelib.benchmark(), tmp_path / "x.txt", 5.0)
+    assert not (tmp_path / "x.txt").exists()
