@@ -74,7 +74,7 @@ __all__ = [
     "MAX_FILE_BYTES",
 ]
 
-#: The largest parameter file read [bytes]: BicycleParameters' sets are a few kilobytes, and a
+#: The largest parameter file read [bytes]; BicycleParameters' sets are a few kilobytes, and a
 #: larger file is refused before it is read.
 MAX_FILE_BYTES = 1_000_000
 

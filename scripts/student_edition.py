@@ -44,18 +44,19 @@ NOT_BOOK = frozenset(
 DEFAULT_OUT = ROOT / "_build" / "student"
 
 
-def _extension_module():
-    """book/_ext/student_edition.py, the Sphinx extension that this script switches on (a file of the
-    book, not a package: loaded from its path)."""
-    spec = importlib.util.spec_from_file_location("student_edition_extension", EXTENSION)
+def _extension_module(name: str):
+    """``book/_ext/<name>.py``, one of the book's Sphinx extensions (a file of the book, not a
+    package: loaded from its path)."""
+    spec = importlib.util.spec_from_file_location(
+        f"book_extension_{name}", ROOT / "book" / "_ext" / f"{name}.py"
+    )
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
-EXTENSION = ROOT / "book" / "_ext" / "student_edition.py"
-#: The copy of the HTML build's environment that the extension keeps in the doctrees.
-HTML_ENVIRONMENT = _extension_module().HTML_ENVIRONMENT
+#: The copy of the HTML build's environment that book/_ext/student_edition.py keeps in the doctrees.
+HTML_ENVIRONMENT = _extension_module("student_edition").HTML_ENVIRONMENT
 #: The download of the site (book/_ext/site_download.py), whose notebooks lose their solutions too.
 DOWNLOAD = "bicycle-book-notebooks.zip"
 _MYST = MarkdownIt("commonmark").use(colon_fence_plugin)
@@ -202,6 +203,7 @@ def strip_site(src: Path, html_dir: Path) -> list[str]:
                     data = student_version(Path(src) / info.filename)[0]
                     replaced.append(f"{DOWNLOAD}:{info.filename}")
                 archive.writestr(info, data)
+        _extension_module("site_download").write_checksum(download)  # the checksum of the new zip
     return replaced
 
 

@@ -10,6 +10,7 @@ executions of ``make book`` (``_build/.doctrees``), into ``_build/student``
 unless ``STUDENT_EDITION_OUT`` says otherwise.
 """
 
+import hashlib
 import html
 import os
 import pickle
@@ -177,6 +178,10 @@ def test_the_sites_sources_and_download_lose_their_solutions(tmp_path):
     with zipfile.ZipFile(html_dir / se.DOWNLOAD) as archive:
         zipped = nbformat.reads(archive.read("exercises.ipynb").decode(), as_version=4)
         assert archive.read("README.txt") == b"run me"
+    digest = hashlib.sha256((html_dir / se.DOWNLOAD).read_bytes()).hexdigest()
+    assert (html_dir / f"{se.DOWNLOAD}.sha256").read_text() == f"{digest}  {se.DOWNLOAD}\n", (
+        "the new zip's checksum"
+    )
     for nb in (nbformat.read(html_dir / "_sources" / "exercises.ipynb", as_version=4), zipped):
         assert not [c for c in nb.cells if "solution" in c.metadata.get("tags", [])]
         assert "Exercises after the solution remain visible" in nb.cells[-1].source

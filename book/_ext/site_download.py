@@ -106,6 +106,14 @@ def _fingerprint(files: list[Path]) -> str:
     return digest.hexdigest()
 
 
+def write_checksum(archive: Path) -> Path:
+    """Write ``<archive>.sha256``: the archive's SHA-256 in the form ``sha256sum -c`` checks."""
+    digest = hashlib.sha256(archive.read_bytes()).hexdigest()
+    checksum = archive.with_name(archive.name + ".sha256")
+    checksum.write_text(f"{digest}  {archive.name}\n")
+    return checksum
+
+
 def write_download(app: Sphinx, exception: Exception | None) -> None:
     """Write the zip into the HTML output, unless it is there with the same inputs; copy the PDF."""
     if exception is not None or app.builder.format != "html":
@@ -120,9 +128,12 @@ def write_download(app: Sphinx, exception: Exception | None) -> None:
     package = [f for f in (root / "bikelib").rglob("*") if f.is_file() and "__pycache__" not in f.parts]
     inputs = sorted(package) + [root / n for n in PACKAGE_SOURCES[1:]]
     inputs += [root / "requirements.txt", *notebooks]
-    target, stamp = Path(app.outdir, ZIP_NAME), Path(app.outdir, ZIP_NAME + ".sha256")
+    # the inputs' fingerprint is kept beside the doctrees (no reader gets it); the site gets the
+    # zip's own SHA-256, which `sha256sum -c bicycle-book-notebooks.zip.sha256` checks
+    target, stamp = Path(app.outdir, ZIP_NAME), Path(app.doctreedir, ZIP_NAME + ".inputs")
     fingerprint = _fingerprint(inputs)
     if target.is_file() and stamp.is_file() and stamp.read_text() == fingerprint:
+        write_checksum(target)
         return
     with tempfile.TemporaryDirectory() as tmp:
         wheel = build_wheel(root, Path(tmp))
@@ -133,6 +144,7 @@ def write_download(app: Sphinx, exception: Exception | None) -> None:
             archive.write(wheel, wheel.name)
             for path in notebooks:
                 archive.write(path, str(path.relative_to(app.srcdir)))
+    write_checksum(target)
     stamp.write_text(fingerprint)
 
 

@@ -81,3 +81,19 @@ def test_a_notebook_runs_with_the_wheel_and_the_pinned_versions(download):
     cells = nbformat.read(out, as_version=4).cells
     assert not [o for c in cells for o in c.get("outputs", []) if o.get("output_type") == "error"]
     assert sum(o.get("output_type") == "display_data" for c in cells for o in c.get("outputs", [])) >= 1
+
+
+def test_the_checksum_on_the_site_is_the_zips(site: Path):
+    """``bicycle-book-notebooks.zip.sha256`` holds the zip's SHA-256, as ``sha256sum -c`` checks it
+    (it once held a fingerprint of the build's inputs, so a reader was told the zip was corrupt)."""
+    import hashlib
+    import shutil
+    import subprocess
+
+    checksum = (site / f"{ZIP_NAME}.sha256").read_text()
+    assert checksum == f"{hashlib.sha256((site / ZIP_NAME).read_bytes()).hexdigest()}  {ZIP_NAME}\n"
+    if shutil.which("sha256sum"):
+        done = subprocess.run(
+            ["sha256sum", "-c", f"{ZIP_NAME}.sha256"], cwd=site, capture_output=True, text=True
+        )
+        assert done.returncode == 0 and "OK" in done.stdout, done.stdout + done.stderr
