@@ -17,7 +17,7 @@ The self-stable speed range itself is :mod:`bikelib.stable_speeds`.
 from __future__ import annotations
 
 import itertools
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -474,7 +474,7 @@ _TIMES_AT_ONCE = 50_000
 _BLOCK = 1024
 
 
-def _propagate(A: np.ndarray, x0: np.ndarray, times: np.ndarray, expm: Any) -> np.ndarray:
+def _propagate(A: np.ndarray, x0: np.ndarray, times: np.ndarray) -> np.ndarray:
     """``expm(A t) x0`` at each time, in bounded memory.
 
     On an even grid from 0 (``np.linspace(0, T, n)``, the usual case) one exponential
@@ -482,6 +482,8 @@ def _propagate(A: np.ndarray, x0: np.ndarray, times: np.ndarray, expm: Any) -> n
     million times take well under a second. Any other grid is exponentiated time by time, in
     chunks.
     """
+    from scipy.linalg import expm
+
     n = times.size
     step = np.diff(times)
     if n > _BLOCK and times[0] == 0.0 and np.ptp(step) <= 64 * np.finfo(float).eps * abs(times[-1]):
@@ -543,7 +545,6 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
     >>> x[0].tolist(), bool(np.abs(x[-1]).max() < 0.05)
     ([0.0, 0.0, 0.5, 0.0], True)
     """
-    from scipy.linalg import expm
 
     speed = as_speeds(v, "v")
     if speed.ndim != 0:
@@ -560,7 +561,7 @@ def free_response(p: BenchmarkParameters, v: float, x0: ArrayLike, t: ArrayLike)
         raise ArgumentError(f"t has {times.size} times: at most MAX_SAMPLES = {MAX_SAMPLES} per response")
     A, _ = state_matrices(p, speed)
     with np.errstate(over="ignore", invalid="ignore"):  # refused below, by name
-        x = _propagate(A, state, times, expm)
+        x = _propagate(A, state, times)
     bad = ~np.all(np.isfinite(x), axis=-1)
     if np.any(bad):
         k = int(np.argmax(bad))
