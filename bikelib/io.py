@@ -385,6 +385,14 @@ def _parameter_set(mapping: Mapping[str, object], where: str) -> dict[str, objec
     for key in ("values", "Benchmark"):
         inner = mapping.get(key)
         if isinstance(inner, Mapping):
+            extra = (
+                [k for k in mapping if k != "values" and k not in _YAML_METADATA] if key == "values" else []
+            )
+            if extra:  # a parameter beside the set would be dropped in silence
+                raise ArgumentError(
+                    f"{where}: unknown key(s) {', '.join(map(short_repr, extra))} beside 'values' "
+                    f"(expected {', '.join(_YAML_METADATA)}); put the parameters inside 'values'"
+                )
             return dict(inner)
     if mapping and all(isinstance(v, Mapping) for v in mapping.values()):
         raise ArgumentError(

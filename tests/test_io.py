@@ -459,3 +459,14 @@ def test_writing_refuses_a_suffix_that_is_not_read_back_as_yaml(tmp_path):
     with pytest.raises(ArgumentError, match=r"a YAML set must end in \.yml or \.yaml .* ending in \.txt"):
         bio.to_bicycleparameters_yaml(bikelib.benchmark(), tmp_path / "x.txt", 5.0)
     assert not (tmp_path / "x.txt").exists()
+
+
+def test_a_parameter_beside_the_values_is_refused_not_dropped():
+    """``{'values': {...}, 'mB': 200.0}`` kept the set's mB and dropped the other in silence."""
+    values = bikelib.benchmark().to_dict()
+    with pytest.raises(ArgumentError, match=r"source: unknown key\(s\) 'mB' beside 'values'"):
+        bio.from_bicycleparameters({"values": values, "mB": 200.0})
+    assert (
+        bio.from_bicycleparameters({"values": values, "rider": True, "description": "mine"})
+        == bikelib.benchmark()
+    )
