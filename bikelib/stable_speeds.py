@@ -161,7 +161,11 @@ def normalised_polynomial(a: np.ndarray) -> np.ndarray:
     >>> bool(np.all(np.sign(n) == np.sign(a)))
     True
     """
-    a = _coefficients(a)
+    return _normalised(_coefficients(a))
+
+
+def _normalised(a: np.ndarray) -> np.ndarray:
+    """:func:`normalised_polynomial` of coefficients already checked (the batch's hot path)."""
     _, exponent = np.frexp(np.max(np.abs(a), axis=(-2, -1), keepdims=True))
     return np.ldexp(a, -exponent)
 
@@ -316,7 +320,7 @@ def stable_speed_intervals(p: BenchmarkParameters) -> list[StableSpeedRange]:
     >>> stable_speed_intervals(benchmark().replace(c=-0.08))
     []
     """
-    return _intervals(_hurwitz_rows(normalised_polynomial(characteristic_polynomial(p))))
+    return _intervals(_hurwitz_rows(_normalised(characteristic_polynomial(p))))
 
 
 def stable_intervals_of_matrices(
@@ -418,9 +422,7 @@ def stable_range_batch(pb: Bicycle) -> tuple[np.ndarray, np.ndarray]:
 
 def _range_batch(pb: Bicycle, name: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`stable_range_batch`, naming the argument ``name`` in a refusal."""
-    lower, upper, stable = _stability_edges(
-        _hurwitz_rows(normalised_polynomial(characteristic_polynomial(pb, name)))
-    )
+    lower, upper, stable = _stability_edges(_hurwitz_rows(_normalised(characteristic_polynomial(pb, name))))
     first = np.argmax(stable, axis=-1)
     has = np.any(stable, axis=-1)
     v_weave = np.take_along_axis(lower, first[..., None], axis=-1)[..., 0]
