@@ -20,7 +20,14 @@ from __future__ import annotations
 
 import copy
 
-__all__ = ["BikelibError", "ArgumentError", "ArgumentTypeError", "NotPhysicalError", "ModelRangeError"]
+__all__ = [
+    "BikelibError",
+    "ArgumentError",
+    "ArgumentTypeError",
+    "NotPhysicalError",
+    "ModelRangeError",
+    "BudgetError",
+]
 
 
 class BikelibError(Exception):
@@ -143,3 +150,50 @@ class ModelRangeError(ArgumentError):
     ...     str(error).split(" (")[0]
     "p: the model's mass matrix M is singular to working precision"
     """
+
+    #: For a bicycle of a batch: the argument's name, the bicycle's index, and the
+    #: length of the message's ``name[index]`` prefix (see :func:`bikelib.validation.in_whole_batch`).
+    batch_index: tuple[str, tuple[int, ...], int] | None = None
+
+
+class BudgetError(ArgumentError):
+    """A long computation stopped at its budget (of steps or seconds), with what it had done so far.
+
+    Parameters
+    ----------
+    message
+        The whole message: the budget, how far the work got, what to change.
+    budget
+        The argument that set the budget (``"max_steps"``, ``"max_seconds"``).
+    reached
+        How far the work got, in its own unit (for a simulation, the time
+        reached [s]).
+    partial
+        The result so far (for a simulation, its
+        :class:`~bikelib.nonlinear.simulation.Simulation` up to ``reached``).
+
+    Attributes
+    ----------
+    budget : str
+        As given.
+    reached : float
+        As given.
+    partial : object
+        As given.
+
+    Examples
+    --------
+    >>> error = BudgetError("max_steps = 5: ...", "max_steps", 0.25, None)
+    >>> isinstance(error, ValueError), error.budget, error.reached
+    (True, 'max_steps', 0.25)
+    """
+
+    def __init__(self, message: str, budget: str, reached: float, partial: object) -> None:
+        super().__init__(message)
+        self.budget = budget
+        self.reached = reached
+        self.partial = partial
+
+    def __reduce__(self) -> tuple[type, tuple[str, str, float, object]]:
+        """Copied and pickled with its budget, how far it got and its partial result."""
+        return type(self), (str(self), self.budget, self.reached, self.partial)

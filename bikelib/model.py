@@ -22,9 +22,16 @@ from typing import TYPE_CHECKING, TypeAlias
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import ArgumentError
+from .errors import ArgumentError, ModelRangeError
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch, check_bicycle
-from .validation import as_real_array, as_speeds, check_model_range, short_repr
+from .validation import (
+    as_real_array,
+    as_speeds,
+    check_batch_size,
+    check_model_range,
+    in_whole_batch,
+    short_repr,
+)
 
 if TYPE_CHECKING:  # for the hints only: the numeric model imports none of these at run time
     import types
@@ -49,6 +56,7 @@ __all__ = [
     "characteristic_polynomial",
     "polynomial_of_matrices",
     "eigenvalues_in_chunks",
+    "in_chunks",
     "CHUNK",
     "MIN_RELATIVE_DET",
     "entries_to_matrices",
@@ -668,9 +676,8 @@ def eigenvalues_in_chunks(p: Bicycle, speeds: ArrayLike, sort: bool = True) -> n
     """Eigenvalues of the state matrices over many speeds, ``CHUNK`` speeds at a time.
 
     The memory used is the result itself (16 bytes per eigenvalue, 64 per
-    speed) plus one chunk's state matrices, however many speeds there are.
-    A batch of bicycles is computed in one piece (its result is as large as
-    its state matrices).
+    speed and bicycle) plus one chunk's state matrices, however many bicycles
+    and speeds there are (:func:`in_chunks`).
 
     Parameters
     ----------
@@ -697,15 +704,56 @@ def eigenvalues_in_chunks(p: Bicycle, speeds: ArrayLike, sort: bool = True) -> n
     True
     """
     v = as_speeds(speeds, "speeds")
-    solve = sorted_eigenvalues if sort else np.linalg.eigvals
-    chunk = CHUNK
-    if v.ndim == 0 or isinstance(p, ParameterBatch) or v.size <= chunk:
+    return in_chunks(p, v, sorted_eigenvalues if sort else np.linalg.eigvals, (4,), complex)
+
+
+def in_chunks(
+    p: Bicycle, v: np.ndarray, solve: Callable[[np.ndarray], np.ndarray], tail: tuple[int, ...], dtype: type
+) -> np.ndarray:
+    """``solve`` of the state matrices of bicycles ``p`` at speeds ``v``, ``CHUNK`` elements at a time.
+
+    The one way the batched functions bound their memory: the batch (the
+    broadcast of the bicycles and the speeds, at most
+    :data:`bikelib.validation.MAX_BATCH` elements, refused before anything
+    is computed) is flattened and computed one chunk at a time into the
+    result, so that only one chunk's matrices exist at once.
+
+    Parameters
+    ----------
+    p
+        A bicycle or a batch of bicycles (checked).
+    v
+        Forward speeds [m/s], checked (:func:`bikelib.validation.as_speeds`).
+    solve
+        Maps state matrices of shape ``(k, 4, 4)`` to results of shape ``(k,) + tail``.
+    tail, dtype
+        The shape and type of one element's result.
+
+    Returns
+    -------
+    numpy.ndarray
+        Of shape ``numpy.broadcast_shapes(v.shape, S) + tail``.
+
+    Examples
+    --------
+    >>> from bikelib import benchmark
+    >>> growth = in_chunks(benchmark(), np.array([3.0, 5.0]), lambda A: np.linalg.eigvals(A).real.max(-1), (), float)
+    >>> (growth < 0).tolist()
+    [False, True]
+    """
+    shape = np.broadcast_shapes(v.shape, p.shape if isinstance(p, ParameterBatch) else ())
+    size = check_batch_size(shape, "p, speeds")
+    if size <= CHUNK:
         return solve(state_matrices(p, v)[0])
-    out = np.empty(v.shape + (4,), dtype=complex)
-    for start in range(0, v.size, chunk):
-        part = slice(start, start + chunk)
-        out[part] = solve(state_matrices(p, v[part])[0])
-    return out
+    out = np.empty((size,) + tail, dtype=dtype)
+    for start in range(0, size, CHUNK):
+        index = np.unravel_index(np.arange(start, min(start + CHUNK, size)), shape)
+        part = p.part(index, shape) if isinstance(p, ParameterBatch) else p
+        try:
+            out[start : start + CHUNK] = solve(state_matrices(part, np.broadcast_to(v, shape)[index])[0])
+        except ModelRangeError as error:
+            raise in_whole_batch(error, start, shape) from None
+    return out.reshape(shape + tail)
 
 
 def _mixdet(X: np.ndarray, Y: np.ndarray) -> np.ndarray:

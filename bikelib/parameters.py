@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ArgumentError, ArgumentTypeError, NotPhysicalError
-from .validation import as_real_array, short_repr
+from .validation import as_real_array, check_batch_size, short_repr
 
 __all__ = [
     "BenchmarkParameters",
@@ -640,6 +640,9 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
     bikelib.errors.NotPhysicalError
         Naming the first rule broken (its ``parameter`` and ``rule``, a key
         of :data:`PHYSICAL_RULES`).
+    bikelib.errors.ArgumentError
+        If the arrays do not broadcast together, or make a batch of more than
+        :data:`bikelib.validation.MAX_BATCH` bicycles (before any rule is checked).
     TypeError
         If ``triangle_tolerance`` is not a real number.
 
@@ -669,6 +672,7 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
     except ValueError:
         shapes = {n: a.shape for n, a in arrays.items() if a.shape}
         raise ArgumentError(f"parameter arrays of shapes {shapes} do not broadcast together") from None
+    check_batch_size(shape, "values", "bicycles")  # before any rule is checked on it
 
     def where(index: tuple[int, ...]) -> str:
         return f"[{', '.join(map(str, index))}]" if shape else ""
@@ -862,6 +866,37 @@ class ParameterBatch:
         arrays = np.broadcast_arrays(*(np.asarray(values[n], dtype=float) for n in PARAMETER_NAMES))
         object.__setattr__(self, "_values", dict(zip(PARAMETER_NAMES, arrays)))
         object.__setattr__(self, "shape", arrays[0].shape)
+
+    def part(self, index: tuple[np.ndarray, ...], shape: tuple[int, ...]) -> ParameterBatch:
+        """The bicycles at ``index`` of the batch broadcast to ``shape``: a 1-D batch, not checked again.
+
+        What the batched functions compute in chunks with (their bicycles are
+        checked once, in the whole batch).
+
+        Parameters
+        ----------
+        index
+            Integer arrays, one per axis of ``shape`` (``numpy.unravel_index``).
+        shape
+            A shape that the batch's broadcasts to (the batch's own, or its
+            broadcast with the speeds).
+
+        Returns
+        -------
+        ParameterBatch
+            Of shape ``(len(index[0]),)``.
+
+        Examples
+        --------
+        >>> batch = benchmark().vary(c=[0.06, 0.08, 0.1])
+        >>> batch.part((np.array([2, 0]),), batch.shape).c.tolist()
+        [0.1, 0.06]
+        """
+        new = object.__new__(ParameterBatch)
+        values = {n: np.broadcast_to(a, shape)[index] for n, a in self._values.items()}
+        object.__setattr__(new, "_values", values)
+        object.__setattr__(new, "shape", values[PARAMETER_NAMES[0]].shape)
+        return new
 
     def __getattr__(self, name: str) -> np.ndarray:
         try:

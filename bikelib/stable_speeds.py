@@ -22,10 +22,18 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import ArgumentError, ArgumentTypeError
-from .model import characteristic_polynomial, polynomial_of_matrices, state_matrices
+from .errors import ArgumentError, ArgumentTypeError, ModelRangeError
+from .model import CHUNK, characteristic_polynomial, in_chunks, polynomial_of_matrices
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch
-from .validation import MAX_SPEED, as_real_array, as_real_scalar, as_speeds, check_model_range, short_repr
+from .validation import (
+    MAX_SPEED,
+    as_real_array,
+    as_real_scalar,
+    as_speeds,
+    check_model_range,
+    in_whole_batch,
+    short_repr,
+)
 
 __all__ = [
     "PUBLISHED_STABLE_RANGE",
@@ -421,7 +429,29 @@ def stable_range_batch(pb: Bicycle) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _range_batch(pb: Bicycle, name: str) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`stable_range_batch`, naming the argument ``name`` in a refusal."""
+    """:func:`stable_range_batch`, naming the argument ``name`` in a refusal, ``CHUNK`` bicycles at a time.
+
+    The memory used is the result (16 bytes a bicycle) and one chunk's
+    polynomials, however large the batch (at most :data:`bikelib.validation.MAX_BATCH`,
+    which :class:`~bikelib.parameters.ParameterBatch` holds to).
+    """
+    shape = pb.shape if isinstance(pb, ParameterBatch) else ()
+    size = math.prod(shape)
+    if size <= CHUNK:
+        return _range_chunk(pb, name)
+    v_weave, v_capsize = np.empty(size), np.empty(size)
+    for start in range(0, size, CHUNK):
+        part = slice(start, start + CHUNK)
+        index = np.unravel_index(np.arange(start, min(start + CHUNK, size)), shape)
+        try:
+            v_weave[part], v_capsize[part] = _range_chunk(pb.part(index, shape), name)
+        except ModelRangeError as error:
+            raise in_whole_batch(error, start, shape) from None
+    return v_weave.reshape(shape), v_capsize.reshape(shape)
+
+
+def _range_chunk(pb: Bicycle, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`stable_range_batch` of a batch computed in one piece."""
     lower, upper, stable = _stability_edges(_hurwitz_rows(_normalised(characteristic_polynomial(pb, name))))
     first = np.argmax(stable, axis=-1)
     has = np.any(stable, axis=-1)
@@ -474,7 +504,8 @@ def stability_map(p: BenchmarkParameters, speeds: ArrayLike, name: str, values: 
     """The largest real part of the eigenvalues over speed times one parameter [1/s].
 
     Negative means self-stable. One batched eigenvalue computation of
-    ``len(values) * len(speeds)`` state matrices.
+    ``len(values) * len(speeds)`` state matrices (at most
+    :data:`bikelib.validation.MAX_BATCH`), in chunks of bounded memory.
 
     Parameters
     ----------
@@ -500,5 +531,5 @@ def stability_map(p: BenchmarkParameters, speeds: ArrayLike, name: str, values: 
     [[False, True, False]]
     """
     v = as_speeds(speeds, "speeds")
-    A, _ = state_matrices(p.vary(**{name: _values_1d(values)[:, None]}), v)
-    return np.linalg.eigvals(A).real.max(axis=-1)
+    batch = p.vary(**{name: _values_1d(values)[:, None]})
+    return in_chunks(batch, v, lambda A: np.linalg.eigvals(A).real.max(axis=-1), (), float)

@@ -22,12 +22,15 @@ from .errors import ArgumentError, ArgumentTypeError, ModelRangeError
 __all__ = [
     "MAX_SPEED",
     "MAX_SAMPLES",
+    "MAX_BATCH",
     "as_speeds",
+    "check_batch_size",
     "as_real_array",
     "as_real_scalar",
     "as_times",
     "check_speed_range",
     "check_model_range",
+    "in_whole_batch",
     "HasParameters",
     "short_repr",
 ]
@@ -42,6 +45,12 @@ MAX_SPEED = 1000.0
 #: the nonlinear model takes 88 bytes a time, so at most 88 MB; a longer
 #: (or finer) run would fill the memory before it could answer.
 MAX_SAMPLES = 1_000_000
+
+#: The largest batch [-] a batched function computes in one call: bicycles
+#: times speeds. Computed in chunks, such a batch needs its result (64 bytes
+#: an element for the eigenvalues, so at most 640 MB) and about 60 MB more,
+#: and takes about a minute on one core; a larger one is refused up front.
+MAX_BATCH = 10_000_000
 
 
 def as_real_array(value: object, name: str, *, finite: bool = True) -> np.ndarray:
@@ -145,12 +154,53 @@ def as_speeds(v: ArrayLike, name: str = "v") -> np.ndarray:
     arr = as_real_array(v, name)
     if arr.ndim > 1:
         raise ArgumentError(f"{name} has shape {arr.shape}: must be a scalar or a 1-D array of speeds [m/s]")
+    check_batch_size(arr.shape, name, "speeds")
     if arr.size and np.max(np.abs(arr)) > MAX_SPEED:
         raise ArgumentError(
             f"{name} = {short_repr(v)}: speeds must lie within +-{MAX_SPEED:g} m/s "
             "(beyond it round-off swamps the model's smallest eigenvalue)"
         )
     return arr
+
+
+def check_batch_size(shape: tuple[int, ...], name: str, what: str = "bicycles and speeds") -> int:
+    """The number of elements of a batch of ``shape``, refused above :data:`MAX_BATCH`.
+
+    Parameters
+    ----------
+    shape
+        The batch's shape (for bicycles and speeds, their broadcast shape).
+    name
+        The argument (or arguments) that set it, for the message.
+    what
+        What the elements are, for the message.
+
+    Returns
+    -------
+    int
+        The number of elements.
+
+    Raises
+    ------
+    ValueError
+        If there are more than :data:`MAX_BATCH`, before anything is computed.
+
+    Examples
+    --------
+    >>> check_batch_size((1000, 50), "speeds")
+    50000
+    >>> check_batch_size((10**5, 10**3), "p, speeds")
+    Traceback (most recent call last):
+    ...
+    bikelib.errors.ArgumentError: p, speeds: a batch of shape (100000, 1000), 100,000,000 bicycles and speeds: at most MAX_BATCH = 10,000,000 in one call (the largest takes about a minute and 700 MB); split it
+    """
+    size = math.prod(shape)
+    if size > MAX_BATCH:
+        raise ArgumentError(
+            f"{name}: a batch of shape {shape}, {size:,} {what}: at most MAX_BATCH = {MAX_BATCH:,} in one "
+            "call (the largest takes about a minute and 700 MB); split it"
+        )
+    return size
 
 
 def check_speed_range(v_range: object, name: str = "v_range") -> tuple[float, float]:
@@ -388,10 +438,46 @@ def check_model_range(p: HasParameters, ok: ArrayLike, problem: str, name: str =
     listed = ", ".join(f"{k} = {shown[k]:.6g}" for k in extreme)
     which = "parameters are" if len(extreme) > 1 else "parameter is"
     where = f"[{', '.join(map(str, index))}]" if ok.ndim else ""
-    raise ModelRangeError(
+    error = ModelRangeError(
         f"{name}{where}: {problem} for this bicycle, whose most extreme {which} {listed} (SI units); "
         "check the values and their units"
     )
+    error.batch_index = (name, index, len(f"{name}{where}"))
+    raise error
+
+
+def in_whole_batch(error: ModelRangeError, start: int, shape: tuple[int, ...]) -> ModelRangeError:
+    """A refusal of a 1-D chunk of a batch, that begins at flat element ``start``, about the whole batch.
+
+    Parameters
+    ----------
+    error
+        Raised by :func:`check_model_range` for the chunk.
+    start
+        The chunk's first element in the flattened batch.
+    shape
+        The whole batch's shape.
+
+    Returns
+    -------
+    ModelRangeError
+        The same refusal, naming the bicycle's index in the whole batch.
+
+    Examples
+    --------
+    >>> error = ModelRangeError("p[1]: overflow")
+    >>> error.batch_index = ("p", (1,), 4)
+    >>> str(in_whole_batch(error, 9, (5, 4)))
+    'p[2, 2]: overflow'
+    """
+    name, index, prefix = getattr(error, "batch_index", (None, (), 0))
+    if name is None or len(index) != 1:
+        return error
+    whole = tuple(int(i) for i in np.unravel_index(start + index[0], shape))
+    where = f"{name}[{', '.join(map(str, whole))}]"
+    new = ModelRangeError(f"{where}{str(error)[prefix:]}")
+    new.batch_index = (name, whole, len(where))
+    return new
 
 
 def _holds_bool(value: object) -> bool:

@@ -19,6 +19,7 @@ import bikelib
 from bikelib import controllability, design, modes, stable_speeds
 from bikelib import nonlinear as nl
 from bikelib import simulation as bs
+from bikelib.errors import BudgetError
 from bikelib.nonlinear import STATE
 from bikelib.validation import MAX_SAMPLES, as_real_array, as_real_scalar, as_times
 
@@ -98,12 +99,38 @@ def test_simulate_checks_the_equations_are_finite(p, monkeypatch):
 
 
 def test_simulate_is_bounded_by_max_steps(p):
-    with within(10), pytest.raises(ValueError, match=r"t = .*more than max_steps = 5 integration steps"):
-        nl.simulate(p, 5.0, [0.0, 2.0], roll_rate=0.5, max_steps=5)
+    t = np.linspace(0.0, 2.0, 201)
+    with (
+        within(10),
+        pytest.raises(BudgetError, match=r"t = .*budget of max_steps = 5 integration steps") as caught,
+    ):
+        nl.simulate(p, 5.0, t, roll_rate=0.5, max_steps=5)
+    error = caught.value
+    assert error.budget == "max_steps" and 0.0 < error.reached < 2.0
+    partial = error.partial  # the motion up to the last step, the same as a run that ends there
+    assert partial.t[-1] <= error.reached < partial.t[-1] + 0.01 and not partial.fell
+    whole = nl.simulate(p, 5.0, t[: len(partial.t)], roll_rate=0.5)
+    np.testing.assert_allclose(partial.x, whole.x, rtol=1e-7, atol=1e-10)
     assert nl.MAX_STEPS >= 10_000  # the default leaves room for every run of the book
     for bad, error in ((0, ValueError), (2.5, TypeError), (True, TypeError)):
         with pytest.raises(error, match="max_steps = "):
             nl.simulate(p, 5.0, [0.0, 1.0], max_steps=bad)
+
+
+def test_simulate_a_very_long_run_stops_at_its_budget_in_seconds(p):
+    """Was: 20,000 steps of a 1e4 s run took 100 s before the step guard refused it."""
+    with (
+        within(6),
+        pytest.raises(BudgetError, match=r"max_seconds = 1.5 s of computing \(it reached t = ") as caught,
+    ):
+        nl.simulate(p, 5.0, [0.0, 1e4], roll_rate=0.1, max_seconds=1.5)
+    error = caught.value
+    assert error.budget == "max_seconds" and 1.0 < error.reached < 1e4
+    assert error.partial.t.tolist() == [0.0] and not error.partial.fell  # no output time was reached
+    assert nl.MAX_SECONDS <= 15  # "within seconds" by default
+    for bad, error_type in ((0.0, ValueError), (-1.0, ValueError), (INF, ValueError), ("5", TypeError)):
+        with pytest.raises(error_type, match="max_seconds = "):
+            nl.simulate(p, 5.0, [0.0, 1.0], max_seconds=bad)
 
 
 def test_simulate_a_long_run_ends(p):

@@ -75,7 +75,7 @@ from .numeric import (
     pitch_angle,
     state_derivative,
 )
-from .simulation import MAX_STEPS, Simulation, simulate
+from .simulation import MAX_SECONDS, MAX_STEPS, Simulation, simulate
 
 __all__ = [
     "COORDINATE_NAMES",
@@ -98,6 +98,7 @@ __all__ = [
     "linearised_matrices",
     "simulate",
     "MAX_STEPS",
+    "MAX_SECONDS",
     "CACHE_ENV",
     "CACHE_DIR_ENV",
 ]

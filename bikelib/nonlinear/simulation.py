@@ -9,12 +9,13 @@ singularity end the run. Nothing is integrated through a non-finite value.
 from __future__ import annotations
 
 import dataclasses
+import time
 from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import ArgumentError, ArgumentTypeError
+from ..errors import ArgumentError, ArgumentTypeError, BudgetError
 from ..parameters import PARAMETER_NAMES, BenchmarkParameters
 from ..validation import (
     MAX_SPEED,
@@ -35,6 +36,7 @@ from .numeric import (
 __all__ = [
     "Simulation",
     "MAX_STEPS",
+    "MAX_SECONDS",
     "simulate",
 ]
 
@@ -133,6 +135,12 @@ class Simulation:
 #: a few hundred steps, one at 1000 m/s about 400 a second.
 MAX_STEPS = 20_000
 
+#: Default budget of :func:`simulate` in seconds of computing (wall-clock)
+#: time: a run of the benchmark bicycle takes about 0.2 s for every 10 s of
+#: motion at 5 m/s, so the book's runs take a small part of it; a longer run
+#: stops at the budget and reports how far it got (:class:`bikelib.errors.BudgetError`).
+MAX_SECONDS = 10.0
+
 
 class _Terminal:
     """An event function of ``solve_ivp`` that ends the run when it crosses zero."""
@@ -163,8 +171,12 @@ class _Watch:
     fall_angle: float
     rtol: float
     max_steps: int
+    max_seconds: float
     x0: np.ndarray
     steps: int = 0  # accepted steps (calls of the event functions)
+    step_time: float = 0.0  # the time [s] of the last accepted step
+    stop_at: float = np.inf  # where the budget ends the run, once it is spent
+    spent: str | None = None  # the budget spent: "max_steps" or "max_seconds"
     evaluations: int = 0  # of the equations, rejected steps included
     last: tuple[float, np.ndarray, np.ndarray] = (0.0, np.zeros(0), np.zeros(2))  # t, x, T
 
@@ -179,6 +191,7 @@ class _Watch:
                 "the yaw and pitch rates)"
             )
         self.last = (0.0, self.x0, self.torque(0.0, self.x0))  # a bad torques function is refused now
+        self.started = time.perf_counter()
 
     def torque(self, time_: float, x: np.ndarray) -> np.ndarray:
         """The torques at ``time_``, checked: two finite real numbers [N m]."""
@@ -214,18 +227,51 @@ class _Watch:
             shown += f", torques(t, x) = {T.tolist()!r}"
         return f"at t = {float(time_):.6g} s ({shown})"
 
-    def too_long(self, time_: float) -> ArgumentError:
-        """The refusal of a run that needs more than ``max_steps`` steps."""
-        return ArgumentError(
-            f"t = {short_repr(self.t)}: the run needed more than max_steps = {self.max_steps} integration "
-            f"steps (it reached t = {float(time_):.6g} of {self.t_end:.6g} s); shorten it, loosen "
-            f"rtol = {self.rtol!r} and atol, or raise max_steps"
+    def too_long(self, time_: float, partial: Simulation | None = None) -> BudgetError:
+        """The refusal of a run that spent its budget of steps or seconds at ``time_``."""
+        spent = self.spent or "max_steps"
+        budget = (
+            f"max_steps = {self.max_steps} integration steps"
+            if spent == "max_steps"
+            else (f"max_seconds = {self.max_seconds!r} s of computing")
         )
+        return BudgetError(
+            f"t = {short_repr(self.t)}: the run spent its budget of {budget} (it reached t = "
+            f"{float(time_):.6g} of {self.t_end:.6g} s, in {self.steps} steps and "
+            f"{time.perf_counter() - self.started:.3g} s; the motion so far is the error's 'partial'); "
+            f"shorten it, loosen rtol = {self.rtol!r} and atol, or raise {spent}",
+            spent,
+            float(time_),
+            partial,
+        )
+
+    def budget(self, time_: float, x: np.ndarray) -> float:
+        """Positive until the steps or the seconds are spent, then ends the run at the last step.
+
+        It is the last event, so ``falls`` has counted this step; from then on it is
+        ``stop_at - t``, whose root the integrator finds at the previous step.
+        """
+        if self.spent is None:
+            if self.steps > self.max_steps:
+                self.spent = "max_steps"
+            elif time.perf_counter() - self.started > self.max_seconds:
+                self.spent = "max_seconds"
+            if self.spent is not None:
+                self.stop_at = self.step_time
+            else:
+                self.step_time = time_
+                return 1.0
+        return self.stop_at - time_
 
     def rhs(self, time_: float, x: np.ndarray) -> np.ndarray:
         """The equations of motion, refused where they are not finite."""
         self.evaluations += 1
-        if self.evaluations > 20 * self.max_steps:  # rejected steps count too (a DOP853 step takes 12 to 15)
+        if self.evaluations > 20 * self.max_steps or (  # rejected steps too (a DOP853 step takes 12 to 15)
+            self.evaluations % 64 == 0 and time.perf_counter() - self.started > 2 * self.max_seconds
+        ):
+            self.spent = self.spent or (
+                "max_steps" if self.evaluations > 20 * self.max_steps else "max_seconds"
+            )
             raise self.too_long(time_)
         T = self.torque(time_, x)
         self.last = time_, x, T
@@ -242,8 +288,6 @@ class _Watch:
     def falls(self, time_: float, x: np.ndarray) -> float:
         """Positive until ``|roll|`` reaches the fall angle; called once a step, so it counts them."""
         self.steps += 1
-        if self.steps > self.max_steps:
-            raise self.too_long(time_)
         rates = np.abs(x[N_COORDINATES:])
         if not np.all(rates <= self.max_rate):
             name = STATE_NAMES[N_COORDINATES + int(np.argmax(rates))]
@@ -262,9 +306,9 @@ class _Watch:
 
 
 def _checked_options(
-    fall_angle: float, rtol: float, atol: float, max_steps: int, torques: object
-) -> tuple[float, float, float]:
-    """``fall_angle``, ``rtol`` and ``atol`` as floats, every option checked (see :func:`simulate`)."""
+    fall_angle: float, rtol: float, atol: float, max_steps: int, max_seconds: float, torques: object
+) -> tuple[float, float, float, float]:
+    """``fall_angle``, ``rtol``, ``atol`` and ``max_seconds`` as floats, every option checked (see :func:`simulate`)."""
     fall_angle = as_real_scalar(fall_angle, "fall_angle")
     if not 0.0 < fall_angle < np.pi / 2:
         raise ArgumentError(f"fall_angle = {fall_angle!r}: must lie in (0, pi/2) [rad]")
@@ -276,11 +320,12 @@ def _checked_options(
         raise ArgumentTypeError(f"max_steps = {max_steps!r}: must be a positive integer")
     if max_steps < 1:
         raise ArgumentError(f"max_steps = {max_steps!r}: must be a positive integer")
+    max_seconds = as_real_scalar(max_seconds, "max_seconds", positive=True)
     if torques is not None and not callable(torques):
         raise ArgumentTypeError(
             f"torques = {short_repr(torques)}: must be a function torques(t, x) -> (T_phi, T_delta)"
         )
-    return fall_angle, rtol, atol
+    return fall_angle, rtol, atol, max_seconds
 
 
 def simulate(
@@ -297,6 +342,7 @@ def simulate(
     rtol: float = 1e-10,
     atol: float = 1e-12,
     max_steps: int = MAX_STEPS,
+    max_seconds: float = MAX_SECONDS,
 ) -> Simulation:
     """Simulate the nonlinear bicycle with ``scipy.integrate.solve_ivp``.
 
@@ -322,8 +368,11 @@ def simulate(
     rtol, atol
         Tolerances of the integrator (DOP853): ``rtol`` in [1e-13, 1),
         ``atol`` positive.
-    max_steps
-        Largest number of integration steps; more raise an ArgumentError.
+    max_steps, max_seconds
+        The run's budget: the largest number of integration steps, and of
+        seconds of computing (wall-clock) time. A run that spends either
+        stops at its last step and raises a :class:`~bikelib.errors.BudgetError`
+        that says how far it got and holds the motion so far (``partial``).
 
     Returns
     -------
@@ -340,7 +389,8 @@ def simulate(
         rule); if the torques or the equations of motion stop being finite
         during the run (naming the time and the state; the equations are
         never integrated through a non-finite value); if the integrator
-        cannot meet the tolerances, or needs more than ``max_steps`` steps;
+        cannot meet the tolerances; a :class:`~bikelib.errors.BudgetError` if it spends
+        ``max_steps`` or ``max_seconds``;
         if a roll, steer or rear wheel rate exceeds ``2 MAX_SPEED / min(rR, rF)``
         (points of the bicycle faster than about 2000 m/s: beyond the model's
         range, see :data:`bikelib.validation.MAX_SPEED`); if it starts at the
@@ -364,14 +414,16 @@ def simulate(
 
     pv = one_bicycle(p)
     times = as_times(t, "t", from_zero=True)
-    fall_angle, rtol, atol = _checked_options(fall_angle, rtol, atol, max_steps, torques)
+    fall_angle, rtol, atol, max_seconds = _checked_options(
+        fall_angle, rtol, atol, max_steps, max_seconds, torques
+    )
     x0 = initial_state(p, v, roll, steer, roll_rate, steer_rate)  # refuses roll and steer off the ground
     if abs(x0[STATE["phi"]]) >= fall_angle:
         raise ArgumentError(
             f"roll = {float(x0[STATE['phi']])!r}: the bicycle would start fallen, at or past fall_angle = "
             f"{fall_angle!r} [rad]; |roll| must be smaller than fall_angle"
         )
-    watch = _Watch(pv, torques, t, float(times[-1]), fall_angle, rtol, max_steps, x0)
+    watch = _Watch(pv, torques, t, float(times[-1]), fall_angle, rtol, max_steps, max_seconds, x0)
     with np.errstate(all="ignore"):  # overflow ends the run in the watch, never silently
         sol = solve_ivp(
             watch.rhs,
@@ -379,7 +431,7 @@ def simulate(
             x0,
             method="DOP853",
             t_eval=times,
-            events=[_Terminal(watch.falls), _Terminal(watch.singular)],
+            events=[_Terminal(watch.falls), _Terminal(watch.singular), _Terminal(watch.budget)],
             rtol=rtol,
             atol=atol,
         )
@@ -390,11 +442,15 @@ def simulate(
             "rates too large), or they are too tight"
         )
     x = sol.y.T  # time along the first axis
-    return Simulation(
+    fell = sol.status == 1 and not sol.t_events[2].size
+    result = Simulation(
         t=sol.t,
         x=x,
         speed=forward_speed(p, x),
-        fell=bool(sol.status == 1),
-        max_ground_gap=float(np.max(np.abs(ground_gap(pv, x)))),
-        fall=None if sol.status != 1 else "steer" if sol.t_events[1].size else "roll",
+        fell=bool(fell),
+        max_ground_gap=float(np.max(np.abs(ground_gap(pv, x)))) if len(x) else 0.0,
+        fall=None if not fell else "steer" if sol.t_events[1].size else "roll",
     )
+    if sol.t_events[2].size:
+        raise watch.too_long(float(sol.t_events[2][0]), result)
+    return result
