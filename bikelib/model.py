@@ -16,7 +16,8 @@ symbols (see ``bikelib.symbolic``).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import math
+from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
@@ -57,6 +58,7 @@ __all__ = [
     "polynomial_of_matrices",
     "eigenvalues_in_chunks",
     "in_chunks",
+    "chunks",
     "CHUNK",
     "MIN_RELATIVE_DET",
     "entries_to_matrices",
@@ -745,15 +747,42 @@ def in_chunks(
     size = check_batch_size(shape, "p, speeds")
     if size <= CHUNK:
         return solve(state_matrices(p, v)[0])
-    out = np.empty((size,) + tail, dtype=dtype)
-    for start in range(0, size, CHUNK):
-        index = np.unravel_index(np.arange(start, min(start + CHUNK, size)), shape)
-        part = p.part(index, shape) if isinstance(p, ParameterBatch) else p
+    out: np.ndarray = np.empty((size,) + tail, dtype=dtype)
+    for part, index in chunks(shape):
+        bicycles = p.part(index, shape) if isinstance(p, ParameterBatch) else p
         try:
-            out[start : start + CHUNK] = solve(state_matrices(part, np.broadcast_to(v, shape)[index])[0])
+            out[part] = solve(state_matrices(bicycles, np.broadcast_to(v, shape)[index])[0])
         except ModelRangeError as error:
-            raise in_whole_batch(error, start, shape) from None
+            raise in_whole_batch(error, part.start, shape) from None
     return out.reshape(shape + tail)
+
+
+def chunks(shape: tuple[int, ...]) -> Iterator[tuple[slice, tuple[np.ndarray, ...]]]:
+    """The chunks of a batch of ``shape``: ``CHUNK`` elements of its flattened form at a time.
+
+    Parameters
+    ----------
+    shape
+        The batch's shape.
+
+    Yields
+    ------
+    part : slice
+        The chunk's elements in the flattened batch.
+    index : tuple of numpy.ndarray
+        The same elements as indices into ``shape`` (``numpy.unravel_index``).
+
+    Examples
+    --------
+    >>> [(part.start, part.stop) for part, _ in chunks((3, 50_000))]
+    [(0, 65536), (65536, 131072), (131072, 150000)]
+    >>> next(chunks((2, 3)))[1]
+    (array([0, 0, 0, 1, 1, 1]), array([0, 1, 2, 0, 1, 2]))
+    """
+    size = math.prod(shape)
+    for start in range(0, size, CHUNK):
+        stop = min(start + CHUNK, size)
+        yield slice(start, stop), np.unravel_index(np.arange(start, stop), shape)
 
 
 def _mixdet(X: np.ndarray, Y: np.ndarray) -> np.ndarray:

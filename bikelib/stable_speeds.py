@@ -22,8 +22,9 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import model
 from .errors import ArgumentError, ArgumentTypeError, ModelRangeError
-from .model import CHUNK, characteristic_polynomial, in_chunks, polynomial_of_matrices
+from .model import characteristic_polynomial, in_chunks, polynomial_of_matrices
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch
 from .validation import (
     MAX_SPEED,
@@ -435,18 +436,16 @@ def _range_batch(pb: Bicycle, name: str) -> tuple[np.ndarray, np.ndarray]:
     polynomials, however large the batch (at most :data:`bikelib.validation.MAX_BATCH`,
     which :class:`~bikelib.parameters.ParameterBatch` holds to).
     """
-    shape = pb.shape if isinstance(pb, ParameterBatch) else ()
-    size = math.prod(shape)
-    if size <= CHUNK:
+    if not isinstance(pb, ParameterBatch) or math.prod(pb.shape) <= model.CHUNK:
         return _range_chunk(pb, name)
+    shape = pb.shape
+    size = math.prod(shape)
     v_weave, v_capsize = np.empty(size), np.empty(size)
-    for start in range(0, size, CHUNK):
-        part = slice(start, start + CHUNK)
-        index = np.unravel_index(np.arange(start, min(start + CHUNK, size)), shape)
+    for part, index in model.chunks(shape):
         try:
             v_weave[part], v_capsize[part] = _range_chunk(pb.part(index, shape), name)
         except ModelRangeError as error:
-            raise in_whole_batch(error, start, shape) from None
+            raise in_whole_batch(error, part.start, shape) from None
     return v_weave.reshape(shape), v_capsize.reshape(shape)
 
 

@@ -470,9 +470,9 @@ def in_whole_batch(error: ModelRangeError, start: int, shape: tuple[int, ...]) -
     >>> str(in_whole_batch(error, 9, (5, 4)))
     'p[2, 2]: overflow'
     """
-    name, index, prefix = getattr(error, "batch_index", (None, (), 0))
-    if name is None or len(index) != 1:
+    if error.batch_index is None or len(error.batch_index[1]) != 1:
         return error
+    name, index, prefix = error.batch_index
     whole = tuple(int(i) for i in np.unravel_index(start + index[0], shape))
     where = f"{name}[{', '.join(map(str, whole))}]"
     new = ModelRangeError(f"{where}{str(error)[prefix:]}")

@@ -22,7 +22,6 @@ from bikelib.validation import MAX_BATCH, check_batch_size
 def small_chunks(monkeypatch):
     """Chunks of 7 elements, so that every batch below is split into many."""
     monkeypatch.setattr(model, "CHUNK", 7)
-    monkeypatch.setattr(stable_speeds, "CHUNK", 7)
 
 
 def huge_batch_arguments():
@@ -34,7 +33,9 @@ def huge_batch_arguments():
 
 def test_a_batch_above_max_batch_is_refused_before_anything_is_computed():
     started = time.perf_counter()
-    with pytest.raises(ArgumentError, match=r"values: a batch of shape \(10000, 10000\), 100,000,000 bicycles"):
+    with pytest.raises(
+        ArgumentError, match=r"values: a batch of shape \(10000, 10000\), 100,000,000 bicycles"
+    ):
         bikelib.benchmark().vary(**huge_batch_arguments())
     with pytest.raises(ArgumentError, match=r"speeds: a batch of shape \(10000001,\), 10,000,001 speeds"):
         bikelib.eigenvalues(bikelib.benchmark(), np.zeros(MAX_BATCH + 1))
@@ -48,7 +49,9 @@ def test_bicycles_times_speeds_above_max_batch_are_refused():
     with pytest.raises(ArgumentError, match=r"p, speeds: a batch of shape \(4000, 4000\), 16,000,000"):
         model.eigenvalues_in_chunks(batch, np.linspace(0.0, 10.0, 4000))
     with pytest.raises(ArgumentError, match=r"p, speeds: a batch of shape \(4000, 4000\)"):
-        stable_speeds.stability_map(bikelib.benchmark(), np.linspace(0.0, 10.0, 4000), "mB", np.ones(4000) * 85)
+        stable_speeds.stability_map(
+            bikelib.benchmark(), np.linspace(0.0, 10.0, 4000), "mB", np.ones(4000) * 85
+        )
     assert time.perf_counter() - started < 1.0
     assert check_batch_size((MAX_BATCH,), "v") == MAX_BATCH  # the limit itself is accepted
 
@@ -67,7 +70,7 @@ def test_eigenvalues_of_a_batch_in_chunks_equal_one_piece(small_chunks):
 def test_stable_range_batch_in_chunks_equals_one_piece(small_chunks, monkeypatch):
     batch = bikelib.benchmark().vary(mB=np.linspace(50.0, 150.0, 5)[:, None], w=[0.9, 1.02, 1.2, 1.4])
     chunked = stable_speeds.stable_range_batch(batch)
-    monkeypatch.setattr(stable_speeds, "CHUNK", 10**6)
+    monkeypatch.setattr(model, "CHUNK", 10**6)
     whole = stable_speeds.stable_range_batch(batch)
     assert chunked[0].shape == chunked[1].shape == (5, 4)
     np.testing.assert_array_equal(chunked[0], whole[0])
