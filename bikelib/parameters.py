@@ -171,7 +171,8 @@ class BenchmarkParameters:
         triangle inequality of principal moments of inertia by a few percent
         through measurement error. With ``triangle_tolerance=0.05`` a largest
         principal moment up to 5 % above the sum of the other two is accepted
-        knowingly; the default ``0.0`` accepts none.
+        knowingly, and ``math.inf`` accepts any excess (two of BicycleParameters'
+        published sets need it); the default ``0.0`` accepts none.
 
     Raises
     ------
@@ -633,7 +634,9 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
     values
         The 26 parameters by name, numbers or arrays that broadcast together.
     triangle_tolerance
-        Accepted relative excess of the largest principal moment, in [0, 1).
+        Accepted relative excess of the largest principal moment, a real
+        number >= 0; ``math.inf`` accepts any excess (the rule is not applied),
+        for a published set that breaks it and is reproduced knowingly.
 
     Raises
     ------
@@ -662,10 +665,11 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
     tol = triangle_tolerance
     if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
         raise ArgumentTypeError(
-            f"triangle_tolerance = {tol!r}: must be a real number in [0, 1), not {type(tol).__name__}"
+            f"triangle_tolerance = {tol!r}: must be a real number >= 0 (math.inf accepts any excess), "
+            f"not {type(tol).__name__}"
         )
-    if not (math.isfinite(tol) and 0.0 <= tol < 1.0):
-        raise ArgumentError(f"triangle_tolerance = {tol!r}: must lie in [0, 1)")
+    if not tol >= 0.0:  # nan too
+        raise ArgumentError(f"triangle_tolerance = {tol!r}: must be >= 0 (math.inf accepts any excess)")
     arrays = {name: np.asarray(values[name], dtype=float) for name in PARAMETER_NAMES}
     try:
         shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
@@ -783,6 +787,8 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
                     f" [kg m^2]: {sd}, which needs I{b}xz^2 <= I{b}xx*I{b}zz = {at(product, i):.6g}"
                 ),
             )
+        if math.isinf(tol):  # accepted knowingly, whatever the excess
+            continue
         moments = principal_moments(arrays, body)
         small, middle, large = moments[..., 0], moments[..., 1], moments[..., 2]
         rest = np.maximum(small + middle, 0.0)  # round-off may leave -1e-18 for a point mass
@@ -801,13 +807,13 @@ def check_physical(values: Mapping[str, ArrayLike], triangle_tolerance: float = 
                     "triangle",
                 )
             e = float(l_ / (s_ + m_) - 1.0)
-            accept = (
-                f"If this is measurement error, accept it knowingly with triangle_tolerance >= {e:.3g}"
-                if e < 1.0
-                else "No triangle_tolerance (< 1) accepts this"
-            )
+            digit = 10.0 ** (math.floor(math.log10(e)) - 2)  # the least that accepts it, in three digits
+            enough = math.ceil(e / digit) * digit
             raise NotPhysicalError(
-                head + f"exceeds the sum of the other two by {100 * e:.3g} %. {accept}", body, "triangle"
+                head + f"exceeds the sum of the other two by {100 * e:.3g} %. If this is measurement error, "
+                f"or a published set you reproduce, accept it knowingly with triangle_tolerance = {enough:.3g}",
+                body,
+                "triangle",
             )
 
 

@@ -198,7 +198,7 @@ def test_limits_of_real_bodies_are_accepted(changes, no_float_warnings):
         ),
         (
             {"IRxx": 0.01},
-            r"rear wheel \(R\): principal moments .* by 500 %. No triangle_tolerance \(< 1\) accepts this",
+            r"rear wheel \(R\): principal moments .* by 500 %. .*accept it knowingly with triangle_tolerance = 5",
         ),
         ({"mB": 0.0}, r"mB = 0.0 \[kg\]: rear frame \(with rider\) mass must be positive"),
         ({"mH": 0.0}, r"mH = 0.0 \[kg\]: front frame .* mass must be positive"),

@@ -18,7 +18,7 @@ import yaml
 import bikelib
 from bikelib import BenchmarkParameters, benchmark, canonical_matrices
 from bikelib import io as bio
-from bikelib.errors import ArgumentError, BikelibError
+from bikelib.errors import ArgumentError, BikelibError, NotPhysicalError
 from bikelib.io import (
     BICYCLEPARAMETERS_KEYS,
     bicycleparameters_speed,
@@ -170,10 +170,35 @@ def test_triangle_tolerance_is_passed_through(tmp_path):
     with pytest.raises(
         ValueError,
         match=r"^MeasuredBenchmark.txt: front frame .*\(H\).*triangle inequality"
-        r".*by 2.94 %.*accept it knowingly with triangle_tolerance >= 0.0294",
+        r".*by 2.94 %.*accept it knowingly with triangle_tolerance = 0.0295",
     ):
         from_bicycleparameters(path)
     assert from_bicycleparameters(path, triangle_tolerance=0.03).IHyy == 0.35
+
+
+@pytest.mark.parametrize(
+    ("name", "body", "enough"),
+    [("benchmark-realizedopttwo.yml", "R", 1.49), ("benchmark-extendedoptc.yml", "R", 1.01)],
+)
+def test_published_sets_that_break_the_triangle_rule_load_only_knowingly(name, body, enough):
+    """Was: no triangle_tolerance (it had to lie in [0, 1)) could load these two published sets.
+
+    The default still refuses each by name, the message gives the tolerance that is
+    enough for that body, and ``math.inf`` loads the set whatever its excess.
+    """
+    path = FIXTURES / name
+    with pytest.raises(
+        NotPhysicalError, match=rf"^{name}: .*\({body}\).*triangle_tolerance = {enough}$"
+    ) as caught:
+        from_bicycleparameters(path)
+    assert (caught.value.parameter, caught.value.rule) == (body, "triangle")
+    p = from_bicycleparameters(path, triangle_tolerance=math.inf)
+    assert (
+        math.isinf(p.triangle_tolerance)
+        and p.to_dict() == from_bicycleparameters(path, triangle_tolerance=9.0).to_dict()
+    )
+    assert np.isfinite(bikelib.eigenvalues(p, np.linspace(0.0, 10.0, 11))).all()
+    assert bikelib.stable_speed_range(p) is not None  # both are self-stable above some speed
 
 
 # -- writing ----------------------------------------------------------------------------

@@ -114,7 +114,7 @@ def test_unphysical_values_are_refused(name, value, message):
 
 def test_triangle_inequality_names_body_and_excess():
     # rear wheel: IRyy must not exceed IRxx + IRzz = 2 IRxx = 0.1206
-    with pytest.raises(ValueError, match=r"rear wheel \(R\).*by 4.48 %.*triangle_tolerance >= 0.0448"):
+    with pytest.raises(ValueError, match=r"rear wheel \(R\).*by 4.48 %.*triangle_tolerance = 0.0448"):
         benchmark().replace(IRyy=0.126)
     with pytest.raises(ValueError, match=r"rear frame and rider \(B\).*triangle"):
         benchmark().replace(IByy=13.0)  # 2 + 10 = 12 < 13
@@ -125,8 +125,11 @@ def test_triangle_tolerance_accepts_measured_bicycle_knowingly():
     p = BenchmarkParameters.from_dict(d, triangle_tolerance=0.05)
     assert p.IRyy == 0.126
     assert p.to_dict() == d  # the option is not a parameter
-    with pytest.raises(ValueError, match="triangle_tolerance = -0.1"):
-        BenchmarkParameters(**benchmark().to_dict(), triangle_tolerance=-0.1)
+    for bad in (-0.1, float("nan")):
+        with pytest.raises(
+            ValueError, match=rf"triangle_tolerance = {bad}: must be >= 0 \(math.inf accepts any"
+        ):
+            BenchmarkParameters(**benchmark().to_dict(), triangle_tolerance=bad)
 
 
 def test_principal_moments_of_benchmark():
@@ -150,7 +153,7 @@ def test_html_table_lists_every_parameter():
         (lambda: BenchmarkParameters.from_dict(None), r"values = None: must be a mapping"),
         (
             lambda: BenchmarkParameters.from_dict(benchmark().to_dict(), triangle_tolerance="0.1"),
-            r"triangle_tolerance = '0.1': must be a real number in \[0, 1\), not str",
+            r"triangle_tolerance = '0.1': must be a real number >= 0 \(math.inf accepts any excess\), not str",
         ),
     ],
 )

@@ -82,7 +82,7 @@
    * The 26 parameters as a plain object of numbers, read once; a BikelibError, naming the
    * parameter and the rule, if the bicycle is not physical (bikelib.parameters.check_physical).
    * @param {object} p the parameters by name
-   * @param {{triangleTolerance?: number}} [options] triangleTolerance: as triangle_tolerance
+   * @param {{triangleTolerance?: number}} [options] triangleTolerance: as triangle_tolerance (Infinity accepts any excess)
    */
   function checkBicycle(p, options) {
     const opts = options || {};
@@ -109,8 +109,8 @@
       bike[name] = value;
     }
     const tol = opts.triangleTolerance === undefined ? 0.0 : opts.triangleTolerance;
-    if (typeof tol !== "number" || !(tol >= 0 && tol < 1)) {
-      throw new Error(`triangle_tolerance = ${shown(tol)}: must lie in [0, 1)`);
+    if (typeof tol !== "number" || !(tol >= 0)) {
+      throw new Error(`triangle_tolerance = ${shown(tol)}: must be >= 0 (Infinity accepts any excess)`);
     }
     for (const name of NAMES) {
       if (!Number.isFinite(bike[name])) throw new BikelibError(`${name} = ${shown(bike[name])}: must be finite`, name, "finite");
@@ -148,6 +148,7 @@
         }
         refuse(`I${body}xz`, ixz, "semidefinite", `${text}: I${body}xz^2 <= I${body}xx I${body}zz`);
       }
+      if (tol === Infinity) continue; // accepted knowingly, whatever the excess
       const [small, middle, large] = principalMoments(bike, body);
       const rest = Math.max(small + middle, 0.0);
       if (large - rest > tol * rest + 1e-12 * large) {
