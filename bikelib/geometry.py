@@ -77,7 +77,8 @@ def side_view_points(
     """
     steer = (-sin(p.lam), cos(p.lam))
     ground = (p.w + p.c, 0.0)
-    reach = 1.3 * maximum(p.rF, -p.zH, 0.5) / cos(p.lam)  # a point well above the front frame
+    # a point well above the front frame; bounded near lam = pi/2, where the axis lies flat
+    reach = 1.3 * maximum(p.rF, -p.zH, 0.5) / maximum(cos(p.lam), 0.25)
     points = {
         "rear_contact": (0.0, 0.0),
         "front_contact": (p.w, 0.0),

@@ -61,6 +61,7 @@ __all__ = [
     "javascript_assignments",
     "site_constants",
     "physical_rules_data",
+    "MAX_BROWSER_SPEEDS",
     "javascript_model",
     "write_javascript_model",
 ]
@@ -403,6 +404,14 @@ _TEMPLATE = """\
 """
 
 
+#: The most speeds [-] the browser computes in one call. Its eigenvalues run on
+#: the page's main thread, which they block: 100,000 speeds take about half a second
+#: in Chromium on this book's 2-core machine, against the 201 the explorer draws.
+#: A longer sweep is refused, pointing to the library (up to
+#: :data:`bikelib.validation.MAX_BATCH`).
+MAX_BROWSER_SPEEDS = 100_000
+
+
 def site_constants() -> dict[str, object]:
     """Data of the library that the site's explorer shows: the benchmark, the thesis' masses, colours.
 
@@ -463,7 +472,8 @@ def physical_rules_data() -> dict[str, object]:
         ``units``: every parameter's unit; ``bodies``:
         :data:`bikelib.parameters.BODY_NAMES`; ``max_speed`` [m/s] and
         ``min_relative_det`` [-]: :data:`bikelib.validation.MAX_SPEED` and
-        :data:`bikelib.model.MIN_RELATIVE_DET`.
+        :data:`bikelib.model.MIN_RELATIVE_DET`; ``max_speeds`` and ``max_batch``
+        [-]: :data:`MAX_BROWSER_SPEEDS` and :data:`bikelib.validation.MAX_BATCH`.
 
     Examples
     --------
@@ -471,7 +481,7 @@ def physical_rules_data() -> dict[str, object]:
     >>> rules["positive"]["mB"], rules["nonnegative"]["rF"][2], rules["min_relative_det"]
     (['kg', 'rear frame (with rider) mass'], 'a skate, which does not spin', 1e-12)
     """
-    from .validation import MAX_SPEED
+    from .validation import MAX_BATCH, MAX_SPEED
 
     def meta(name: str) -> list[str]:
         return [BenchmarkParameters.unit(name), BenchmarkParameters.description(name)]
@@ -484,6 +494,8 @@ def physical_rules_data() -> dict[str, object]:
         "bodies": dict(BODY_NAMES),
         "max_speed": MAX_SPEED,
         "min_relative_det": MIN_RELATIVE_DET,
+        "max_speeds": MAX_BROWSER_SPEEDS,
+        "max_batch": MAX_BATCH,
     }
 
 

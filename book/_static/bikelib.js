@@ -35,6 +35,7 @@
   // those, on hundreds of bicycles.
   const RULES = model.constants.rules;
   const MAX_SPEED = RULES.max_speed;
+  const MAX_SPEEDS = RULES.max_speeds; // per call: the page's main thread computes them
 
   /** An Error that says which parameter broke which rule (bikelib.errors.NotPhysicalError). */
   class BikelibError extends Error {
@@ -200,6 +201,14 @@
     const list = typeof speeds === "number" ? [speeds] : speeds;
     if (!Array.isArray(list) && !ArrayBuffer.isView(list)) {
       throw new TypeError(`speeds = ${shown(speeds)}: must be an array of speeds [m/s]`);
+    }
+    if (list.length > MAX_SPEEDS) {
+      throw new BikelibError(
+        `speeds has ${list.length} speeds: at most ${MAX_SPEEDS} in the browser, whose main thread they ` +
+          `would block; the library (bikelib.eigenvalues in Python) takes up to ${RULES.max_batch}`,
+        "speeds",
+        "max_speeds",
+      );
     }
     for (let i = 0; i < list.length; i++) {
       const v = list[i];

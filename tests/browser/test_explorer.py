@@ -347,6 +347,93 @@ def test_names_types_and_speeds_are_checked(page):
     assert messages[4] == "speeds[1] = NaN: must be finite"
 
 
+def test_hostile_input_is_refused_by_name_and_read_once(page):
+    """Issue 23: a sweep too long for the main thread, ``__proto__`` keys, BigInts, getters.
+
+    Each case was handled wrongly once: a sweep of 1e6 speeds blocked the page for 47 s,
+    ``__proto__`` gave "did you mean '[object Object]'", a BigInt failed in the message's
+    own formatting, and a getter's second value reached the model unchecked.
+    """
+    from bikelib.javascript import MAX_BROWSER_SPEEDS
+
+    b = bikelib.benchmark().to_dict()
+    out = page.evaluate(
+        """([b, limit]) => {
+          const caught = (f) => { try { f(); return null; } catch (e) { return [e.message, e.rule || null]; } };
+          const started = performance.now();
+          const tooMany = caught(() => bikelib.eigenvalues(b, new Float64Array(10000000)));
+          const refusedIn = performance.now() - started;
+          const proto = JSON.parse('{"__proto__": 1, ' + JSON.stringify(b).slice(1));
+          const reads = {};
+          const getters = {};
+          for (const [k, v] of Object.entries(b)) {
+            Object.defineProperty(getters, k, {
+              enumerable: true,
+              get() { reads[k] = (reads[k] || 0) + 1; return k === "mB" && reads[k] > 1 ? -5 : v; },
+            });
+          }
+          return {
+            tooMany, refusedIn,
+            atLimit: bikelib.eigenvalues(b, new Float64Array(limit)).length,
+            proto: caught(() => bikelib.eigenvalues(proto, [1])),
+            bigint: caught(() => bikelib.eigenvalues({...b, mB: 85n}, [1])),
+            bigSpeed: caught(() => bikelib.eigenvalues(b, [5n])),
+            fromGetters: bikelib.eigenvalues(getters, [5]),
+            plain: bikelib.eigenvalues(b, [5]),
+            reads,
+          };
+        }""",
+        [b, MAX_BROWSER_SPEEDS],
+    )
+    assert out["tooMany"] == [
+        f"speeds has 10000000 speeds: at most {MAX_BROWSER_SPEEDS} in the browser, whose main thread they "
+        "would block; the library (bikelib.eigenvalues in Python) takes up to 10000000",
+        "max_speeds",
+    ]
+    assert out["refusedIn"] < 50, "refused before any speed is read"
+    assert out["atLimit"] == MAX_BROWSER_SPEEDS
+    assert out["proto"] == ["unknown parameter(s) '__proto__'", None]
+    assert out["bigint"] == ["mB = 85n: must be a real number, not bigint", None]
+    assert out["bigSpeed"] == ["speeds[0] = 5n: must be a real number [m/s], not bigint", None]
+    assert out["fromGetters"] == out["plain"], "the value checked is the value computed with"
+    assert set(out["reads"].values()) == {1} and len(out["reads"]) == 26, "each parameter read once"
+
+
+def test_a_steer_axis_near_horizontal_stays_on_the_drawing(page):
+    """Was: lam = 1.5707963 put the axis top at x = -3.4e7 m (the axis' length went as 1 / cos lam)."""
+    p = bikelib.benchmark().replace(lam=1.5707963)
+    js = page.evaluate("(p) => bikelib.geometry(p)", p.to_dict())
+    want = bicycle_geometry(p)
+    np.testing.assert_allclose(js["axis_top"], want["axis_top"], rtol=1e-12)
+    reach = math.dist(want["axis_top"], want["axis_ground"])
+    assert reach == pytest.approx(1.3 * 0.7 / 0.25), "1.3 times the fork's height over cos 75.5 degrees"
+    assert reach == pytest.approx(
+        math.dist(
+            *(bicycle_geometry(bikelib.benchmark().replace(lam=1.4))[k] for k in ("axis_top", "axis_ground"))
+        )
+    ), "bounded the same way from 75 degrees on"
+
+
+def test_the_triangle_rule_is_waived_knowingly_as_in_the_library(page):
+    import yaml
+
+    from bikelib.io import from_bicycleparameters
+
+    path = ROOT / "tests" / "fixtures" / "bicycleparameters" / "benchmark-realizedopttwo.yml"
+    values = {k: v for k, v in yaml.safe_load(path.read_text()).items() if k != "v"}
+    out = page.evaluate(
+        """(p) => { const caught = (f) => { try { return f(); } catch (e) { return e.rule; } };
+          return [caught(() => bikelib.stableSpeedRange(p)),
+                  bikelib.stableSpeedRange(p, {triangleTolerance: Infinity}),
+                  caught(() => bikelib.stableSpeedRange(p, {triangleTolerance: NaN}))]; }""",
+        values,
+    )
+    want = stable_speed_range(from_bicycleparameters(path, triangle_tolerance=math.inf))
+    assert out[0] == "triangle" and out[2] is None
+    np.testing.assert_allclose(out[1][0], want.v_weave, rtol=1e-9)
+    assert out[1][1] == want.v_capsize or math.isclose(out[1][1], want.v_capsize, rel_tol=1e-9)
+
+
 def test_the_two_mass_skate_works_as_in_the_library(page):
     skate = getattr(bikelib.parameters, "two_mass_skate", None)
     if skate is None:
