@@ -15,7 +15,9 @@ Registered in ``_config.yml`` (``sphinx.local_extensions``). It
   change to a script alone left the site serving the old one;
 - removes thebe (live code, off in this book: ``launch_buttons.thebe``) from
   every page: Jupyter Book always loads sphinx-thebe, whose loader declares
-  ``THEBE_JS_URL`` (an unpkg address) twice, a JavaScript error on every page;
+  ``THEBE_JS_URL`` (an unpkg address) twice, a JavaScript error on every page,
+  and which appends to every page a thebe configuration naming a Binder
+  repository that has nothing to do with this book (and a ``kernelName`` script);
 - removes the themes' JavaScript/CSS source maps (``*.map``, a third of the
   site's size) from the HTML output: readers never load them;
 - removes the figures of earlier builds from ``_images``: an SVG figure
@@ -116,6 +118,15 @@ def drop_thebe(app: Sphinx, pagename: str, templatename: str, context: dict[str,
             context[key] = [a for a in context[key] if not _is_thebe(a)]
 
 
+def drop_thebe_configuration(app: Sphinx, doctree: Any, docname: str) -> None:
+    """Remove the thebe configuration that sphinx-thebe appends to a page's body (thebe is off)."""
+    from docutils import nodes
+
+    for node in list(doctree.findall(nodes.raw)):
+        if "x-thebe-config" in node.astext() or "kernelName = " in node.astext():
+            node.parent.remove(node)
+
+
 def drop_source_maps(app: Sphinx, exception: Exception | None) -> None:
     """Delete ``*.map`` files from the HTML output's ``_static``."""
     if exception is not None or app.builder.format != "html":
@@ -142,6 +153,9 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("env-get-outdated", outdated_notebooks)
     app.connect("env-updated", write_for_static_files)
     app.connect("html-page-context", drop_thebe, priority=900)
+    app.connect("doctree-resolved", drop_thebe_configuration, priority=900)  # after sphinx-thebe's (500)
     app.connect("build-finished", drop_source_maps)
     app.connect("build-finished", drop_stale_images)
-    return {"parallel_read_safe": True, "parallel_write_safe": True}
+    # env_version: raise it when a change here alters pages already written (Sphinx then reads
+    # and writes every page again); 2: the thebe configuration left the pages
+    return {"env_version": 2, "parallel_read_safe": True, "parallel_write_safe": True}

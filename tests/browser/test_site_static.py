@@ -122,6 +122,33 @@ def test_no_page_loads_anything_from_the_internet(site):
     assert not found, f"external scripts/styles/fonts: {found}"
 
 
+#: What configures a service this book does not use: live code (thebe), Binder, a
+#: kernel to request, a CDN's address in a script's text.
+_SERVICE = re.compile(r"x-thebe-config|binderOptions|kernelName\s*=|mybinder\.org|unpkg\.com|THEBE_JS_URL")
+
+
+def service_configurations(html: str) -> list[str]:
+    """The configurations of outside services in a page (in ``<script>`` text too, which loads nothing)."""
+    return sorted(set(_SERVICE.findall(html)))
+
+
+def test_the_detector_of_service_configurations_sees_thebes():
+    planted = """<div><script type="text/x-thebe-config">{ requestKernel: true, binderOptions: {
+        repo: "binder-examples/jupyter-stacks-datascience" } }</script><script>kernelName = 'python3'</script></div>"""
+    assert service_configurations(planted) == ["binderOptions", "kernelName =", "x-thebe-config"]
+    assert service_configurations("<p>Binder is not mentioned as a service here.</p>") == []
+
+
+def test_no_page_configures_a_service_the_book_does_not_use(site):
+    """Was: twenty pages carried sphinx-thebe's configuration of an unrelated Binder repository."""
+    found = {
+        str(page.relative_to(site)): hits
+        for page in html_pages(site)
+        if (hits := service_configurations(page.read_text(encoding="utf-8")))
+    }
+    assert not found, f"configurations of outside services: {found}"
+
+
 def test_mathjax_is_served_by_the_site(site):
     """Pages with mathematics load MathJax 3 from _static/, with its fonts."""
     math_pages = [p for p in html_pages(site) if 'class="math' in p.read_text(encoding="utf-8")]
