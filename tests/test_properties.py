@@ -943,7 +943,10 @@ def test_state_derivative_batches_like_scalars(bikes, angles, v, torque):
     xd = outcome("state_derivative", lambda: nl.state_derivative(bikes, xs, torque), "x", "p", "torques")
     assert finite(xd)
     for k, b in enumerate(bikes):
-        np.testing.assert_allclose(xd[k], nl.state_derivative(b, x, torque), rtol=1e-12, atol=1e-12)
+        # the same equations, solved by a batched and a single LAPACK call: they differ by the
+        # round-off of the largest terms (3e-12 of 1.7 for roll = 0.5 at rest), not of each entry
+        scale = 1.0 + float(np.abs(xd[k]).max())
+        np.testing.assert_allclose(xd[k], nl.state_derivative(b, x, torque), rtol=1e-12, atol=1e-11 * scale)
     assert nl.forward_speed(p, x) == pytest.approx(v, abs=1e-9 * (1 + abs(v)))
 
 
