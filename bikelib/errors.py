@@ -151,8 +151,9 @@ class ModelRangeError(ArgumentError):
     "p: the model's mass matrix M is singular to working precision"
     """
 
-    #: For a bicycle of a batch: the argument's name, the bicycle's index, and the
-    #: length of the message's ``name[index]`` prefix (see :func:`bikelib.validation.in_whole_batch`).
+    #: Where in a batch the refused bicycle is, for a batch (``None`` otherwise), as the
+    #: argument's name, the bicycle's index and the length of the message's ``name[index]``
+    #: prefix (see :func:`bikelib.validation.in_whole_batch`).
     batch_index: tuple[str, tuple[int, ...], int] | None = None
 
 

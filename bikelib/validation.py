@@ -46,8 +46,8 @@ MAX_SPEED = 1000.0
 #: (or finer) run would fill the memory before it could answer.
 MAX_SAMPLES = 1_000_000
 
-#: The largest batch [-] a batched function computes in one call: bicycles
-#: times speeds. Computed in chunks, such a batch needs its result (64 bytes
+#: The largest batch [-] that a batched function computes in one call, in
+#: bicycles times speeds. Computed in chunks, such a batch needs its result (64 bytes
 #: an element for the eigenvalues, so at most 640 MB) and about 60 MB more,
 #: and takes about a minute on one core; a larger one is refused up front.
 MAX_BATCH = 10_000_000
