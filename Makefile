@@ -30,7 +30,7 @@ shutil.copy(licence.locate(), dest / "LICENSE")
 endef
 export MATHJAX_COPY
 
-.PHONY: book test check lint bench clean help mathjax student pdf tex-packages assignments grade key
+.PHONY: book test check lint bench bench-largest clean help mathjax student pdf tex-packages assignments grade key
 
 help:
 	@echo "make book   build the HTML site into _build/html (warnings are errors)"
@@ -39,6 +39,7 @@ help:
 	@echo "make check  the quick loop (under a minute): lint (ruff, mypy), library tests, doctests,"
 	@echo "            static notebook checks"
 	@echo "make bench  timings of the library's hot paths"
+	@echo "make bench-largest  time and peak memory of the largest batch each function accepts"
 	@echo "make pdf    the whole book as one PDF through LaTeX (_build/latex/book.pdf, and book.pdf"
 	@echo "            on the site); it needs TeX: sudo apt-get install \$$(make -s tex-packages)"
 	@echo "make clean  remove _build (keeps .venv)"
@@ -110,6 +111,10 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
 	# the site's explorer in headless Chromium (needs `make book` first)
 	$(BIN)/python benchmarks/bench_explorer.py
+
+# the time and peak memory of the largest computation each batched function accepts (minutes)
+bench-largest: $(STAMP)
+	$(ONE_THREAD) $(BIN)/python benchmarks/largest.py
 
 clean:
 	rm -rf _build
