@@ -58,6 +58,7 @@ parts:
           - file: book/api/thesis
           - file: book/api/notation
           - file: book/api/tables
+          - file: book/api/i18n
           - file: book/api/coursework
           - file: book/api/exercises
       - file: book/references

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..geometry import bicycle_geometry
+from ..i18n import translate as _  # the gettext convention: _("...") marks a message
 from ..parameters import BenchmarkParameters
 from .theme import new_axes, top_view
 
@@ -108,7 +109,9 @@ def com_marker(
     )
 
 
-def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool = True) -> Axes:
+def draw_bicycle(
+    p: BenchmarkParameters, ax: Axes | None = None, annotate: bool = True, language: str | None = None
+) -> Axes:
     """Draw the bicycle to scale from its parameters (side view).
 
     Wheels, rear frame, front fork along the steer axis (tilted by ``lam``
@@ -124,6 +127,10 @@ def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool 
         Axes to draw into; a new figure if ``None``.
     annotate
         Draw the dimension lines of ``w``, ``c`` and ``lam``.
+
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
 
     Returns
     -------
@@ -149,7 +156,7 @@ def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool 
         ax.plot(*hub, "o", color="0.25", ms=3)
     # steer axis (dash-dot) from the ground to above the fork
     axis = np.array([geo["axis_ground"], geo["axis_top"]])
-    ax.plot(axis[:, 0], axis[:, 1], "-.", color="0.5", lw=1, label="steer axis")
+    ax.plot(axis[:, 0], axis[:, 1], "-.", color="0.5", lw=1, label=_("steer axis", language))
     # the fork: from the front hub to the steer axis, then up the axis
     u = geo["steer_dir"]
     along = np.dot(geo["front_hub"] - geo["axis_ground"], u)
@@ -157,9 +164,9 @@ def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool 
     head_bottom = geo["axis_ground"] + (along + 0.25) * u
     head_top = geo["axis_ground"] + (along + 0.45) * u
     fork = np.array([geo["front_hub"], foot, head_top])
-    ax.plot(fork[:, 0], fork[:, 1], color="tab:orange", lw=3, label="front frame H")
+    ax.plot(fork[:, 0], fork[:, 1], color="tab:orange", lw=3, label=_("front frame H", language))
     frame = np.array([geo["rear_hub"], head_bottom, geo["com_B"], geo["rear_hub"]])
-    ax.plot(frame[:, 0], frame[:, 1], color="tab:purple", lw=3, label="rear frame B")
+    ax.plot(frame[:, 0], frame[:, 1], color="tab:purple", lw=3, label=_("rear frame B", language))
     ax.plot([-0.15, p.w + p.c + 0.3], [0, 0], color="k", lw=1)
     com_marker(ax, geo["com_B"], "B", "tab:purple", offset=(-8, 4))
     com_marker(ax, geo["com_H"], "H", "tab:orange", offset=(8, 4))
@@ -190,8 +197,8 @@ def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool 
             va="center",
         )
     ax.set_aspect("equal")
-    ax.set_xlabel("x, forward from the rear contact [m]")
-    ax.set_ylabel("height [m]")
+    ax.set_xlabel(_("x, forward from the rear contact [m]", language))
+    ax.set_ylabel(_("height [m]", language))
     ax.set_xlim(-0.5, p.w + p.c + 0.5)
     ax.set_ylim(-0.25, max(-p.zB, geo["axis_top"][1]) + 0.25)
     ax.legend(loc="upper right")
@@ -199,7 +206,11 @@ def draw_bicycle(p: BenchmarkParameters, ax: Axes | None = None, annotate: bool 
 
 
 def draw_pose(
-    p: BenchmarkParameters, phi: float, delta: float, axes: Sequence[Axes] | np.ndarray
+    p: BenchmarkParameters,
+    phi: float,
+    delta: float,
+    axes: Sequence[Axes] | np.ndarray,
+    language: str | None = None,
 ) -> Sequence[Axes] | np.ndarray:
     """The bicycle at roll ``phi`` and steer ``delta`` [rad], seen from behind and from above.
 
@@ -211,6 +222,10 @@ def draw_pose(
         Roll (to the right positive) and steer angle [rad].
     axes
         Two axes: rear view and top view (they are cleared first).
+
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
 
     Returns
     -------
@@ -237,9 +252,9 @@ def draw_pose(
     rear.set_xlim(-0.8, 0.8)
     rear.set_ylim(-0.05, 1.3)
     rear.set_aspect("equal")
-    rear.set_title("from behind: roll")
-    rear.set_xlabel("lateral [m]")
-    rear.set_ylabel("height [m]")
+    rear.set_title(_("from behind: roll", language))
+    rear.set_xlabel(_("lateral [m]", language))
+    rear.set_ylabel(_("height [m]", language))
     r = p.rF
     top.plot([0.0, p.w], [0.0, 0.0], color="tab:purple", lw=4)
     top.plot([-p.rR, p.rR], [0.0, 0.0], color="0.25", lw=6)
@@ -251,7 +266,7 @@ def draw_pose(
     top.set_ylim(-0.55, 0.55)
     top_view(top)
     top.set_aspect("equal")
-    top.set_title("from above: steer")
-    top.set_xlabel("forward [m]")
-    top.set_ylabel("lateral [m]")
+    top.set_title(_("from above: steer", language))
+    top.set_xlabel(_("forward [m]", language))
+    top.set_ylabel(_("lateral [m]", language))
     return axes

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError
+from ..i18n import translate as _  # the gettext convention: _("...") marks a message
 from ..modes import MODE_LABELS, TrackedModes
 from .theme import MODE_STYLES, new_axes, style
 
@@ -39,6 +40,7 @@ def plot_eigenvalues_vs_speed(
     stable: tuple[float, float] | None = None,
     ax: Axes | None = None,
     legend: LegendLocType | None = "best",
+    language: str | None = None,
 ) -> Axes:
     """Real or imaginary parts of the tracked eigenvalues against speed, by mode.
 
@@ -59,6 +61,10 @@ def plot_eigenvalues_vs_speed(
     legend
         Where the legend goes (a ``loc`` of matplotlib's ``Axes.legend``), or
         ``None`` for none (e.g. one ``fig.legend`` for several panels).
+
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
 
     Returns
     -------
@@ -98,10 +104,16 @@ def plot_eigenvalues_vs_speed(
         seen.add(label)
     if stable is not None and np.isfinite(stable[0]):
         # v_capsize may be inf (stable at every higher speed): shade to the end
-        ax.axvspan(stable[0], min(stable[1], modes.speeds[-1]), color="0.85", zorder=0, label="self-stable")
+        ax.axvspan(
+            stable[0],
+            min(stable[1], modes.speeds[-1]),
+            color="0.85",
+            zorder=0,
+            label=_("self-stable", language),
+        )
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("speed v [m/s]")
-    ax.set_ylabel("Re(s) [1/s]" if part == "real" else "Im(s) [rad/s]")
+    ax.set_xlabel(_("speed v [m/s]", language))
+    ax.set_ylabel(_("Re(s) [1/s]", language) if part == "real" else _("Im(s) [rad/s]", language))
     ax.set_xlim(modes.speeds[0], modes.speeds[-1])
     if legend is not None:
         ax.legend(loc=legend)
@@ -115,6 +127,7 @@ def plot_stability_map(
     ylabel: str,
     ax: Axes | None = None,
     limit: float = 2.0,
+    language: str | None = None,
 ) -> Axes:
     """A map of the largest real part over speed times a design parameter.
 
@@ -137,6 +150,10 @@ def plot_stability_map(
         half at the most negative value of the map, or at ``-limit`` if that
         is nearer zero. A stable band is much less negative than an unstable
         region is positive, so it gets the whole blue half of the scale.
+
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
 
     Returns
     -------
@@ -181,16 +198,16 @@ def plot_stability_map(
     )
     # thin and dotted on top of any exact boundary curves drawn later, and in the legend
     ax.contour(speeds, values, max_real, levels=[0.0], colors="k", linewidths=1.0, linestyles=":", zorder=5)
-    ax.plot([], [], color="k", lw=1.0, ls=":", label="zero contour")
-    cbar = ax.figure.colorbar(mesh, ax=ax, label="largest Re(s) [1/s]")
+    ax.plot([], [], color="k", lw=1.0, ls=":", label=_("zero contour", language))
+    cbar = ax.figure.colorbar(mesh, ax=ax, label=_("largest Re(s) [1/s]", language))
     cbar.set_ticks([t for t in (-2.0, -1.0, -0.5, -0.2, 0.0, 0.1, 0.5, 1.0, 2.0) if low <= t <= limit])
-    ax.set_xlabel("speed v [m/s]")
+    ax.set_xlabel(_("speed v [m/s]", language))
     ax.set_ylabel(ylabel)
     ax.grid(False)
     return ax
 
 
-def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes:
+def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None, language: str | None = None) -> Axes:
     """Phasors of mode shapes: roll (length 1) and steer ``delta/phi`` per mode.
 
     Phasors of different modes often point almost the same way (at the
@@ -206,6 +223,10 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes
         by text, e.g. ``"weave, 5 m/s"``) to its complex steer/roll ratio.
     ax
         Axes to draw into; a new figure if ``None``.
+
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
 
     Returns
     -------
@@ -247,12 +268,12 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes
     # is real) is drawn wider on top and stays visible along its whole length
     roll: dict[str, Any] = {"color": "k", "linestyle": "-"}
     phasor(1.0 + 0.0j, roll, 1.2, 2)
-    handles = [Line2D([], [], lw=1.2, label=r"roll $\phi$", **roll)]
+    handles = [Line2D([], [], lw=1.2, label=_(r"roll $\phi$", language), **roll)]
     tips = [1.0 + 0.0j]
     for k, (name, r) in enumerate(ratios.items()):
         line = MODE_STYLES.get(name.split(",")[0].strip(), {"color": "0.3", "linestyle": ":"})
         phasor(complex(r), line, 2.5, 3 + k)
-        handles.append(Line2D([], [], lw=2.5, label=rf"steer $\delta$, {name}", **line))
+        handles.append(Line2D([], [], lw=2.5, label=_("steer", language) + rf" $\delta$, {name}", **line))
         tips.append(complex(r))
     re = [0.0] + [z.real for z in tips]
     im = [0.0] + [z.imag for z in tips]
@@ -266,8 +287,8 @@ def plot_mode_shapes(ratios: dict[str, complex], ax: Axes | None = None) -> Axes
     ax.set_aspect("equal")
     ax.axhline(0.0, color="0.6", lw=0.8, zorder=1)
     ax.axvline(0.0, color="0.6", lw=0.8, zorder=1)
-    ax.set_xlabel("in phase with the roll [rad/rad]")
-    ax.set_ylabel("90° ahead [rad/rad]")
+    ax.set_xlabel(_("in phase with the roll [rad/rad]", language))
+    ax.set_ylabel(_("90° ahead [rad/rad]", language))
     # "best" keeps the legend off the drawn phasors (they are lines)
     ax.legend(handles=handles, loc="best")
     return ax

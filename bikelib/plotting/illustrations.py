@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..geometry import bicycle_geometry
+from ..i18n import translate as _  # the gettext convention: _("...") marks a message
 from ..parameters import BenchmarkParameters
 from .bicycle import com_marker, draw_bicycle, point_xy
 from .theme import top_view
@@ -66,6 +67,7 @@ def draw_coordinates(
     phi: float = 0.25,
     delta: float = 0.4,
     psi: float = 0.3,
+    language: str | None = None,
 ) -> Sequence[Axes] | np.ndarray:
     r"""The coordinates of the Carvallo-Whipple model, in three views.
 
@@ -89,6 +91,10 @@ def draw_coordinates(
         below.
     phi, delta, psi
         Roll, steer and yaw angles drawn [rad].
+
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
 
     Returns
     -------
@@ -138,8 +144,8 @@ def draw_coordinates(
     side.text(*point_xy(centre + 0.13 * normal), r"$\delta$", color="tab:orange", va="center")
     side.set_xlim(-0.35, p.w + p.c + 0.35)
     side.set_ylim(-0.45, None)
-    side.set_xlabel("x, forward [m]")
-    side.set_title("side view")
+    side.set_xlabel(_("x, forward [m]", language))
+    side.set_title(_("side view", language))
     # -- rear view: roll about the x axis (x into the page, y to the right)
     h = geo["com_T"][1]  # height of the whole bicycle's centre of mass
     com = h * np.array([np.sin(phi), np.cos(phi)])
@@ -165,9 +171,9 @@ def draw_coordinates(
     rear.set_aspect("equal")
     rear.set_xlim(-0.45, 0.65)
     rear.set_ylim(-0.1, 1.25 * h + 0.05)
-    rear.set_xlabel("y, to the right [m]")
-    rear.set_ylabel("height [m]")
-    rear.set_title("from behind")
+    rear.set_xlabel(_("y, to the right [m]", language))
+    rear.set_ylabel(_("height [m]", language))
+    rear.set_title(_("from behind", language))
     # -- top view: P in the ground's axes, yaw psi, steer on the ground delta cos(lam)
     heading = np.array([np.cos(psi), np.sin(psi)])
     P = np.array([0.35, 0.3])
@@ -207,6 +213,6 @@ def draw_coordinates(
     top.set_ylim(-0.15, 1.0)
     top_view(top)  # y (to the right of the rider) points down the page seen from above
     top.set_xlabel("x [m]")
-    top.set_ylabel("y, to the right [m]")
-    top.set_title("from above")
+    top.set_ylabel(_("y, to the right [m]", language))
+    top.set_title(_("from above", language))
     return axes

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import ArgumentError
+from ..i18n import translate as _  # the gettext convention: _("...") marks a message
 from ..parameters import BenchmarkParameters
 from .bicycle import draw_pose
 from .theme import STYLE, style, top_view
@@ -38,6 +39,7 @@ def plot_manoeuvre(
     label: str | None = None,
     reference: np.ndarray | None = None,
     color: ColorType | np.ndarray | None = None,
+    language: str | None = None,
 ) -> np.ndarray:
     """Roll and steer angle, steer torque and a bird's-eye view of a manoeuvre.
 
@@ -62,6 +64,10 @@ def plot_manoeuvre(
         Colour of this run (e.g. from a sequential colour map when the runs
         differ in speed); the next colour of the axes' cycle if ``None``.
 
+    language
+        The language of the figure's words (:func:`bikelib.i18n.language`: by
+        default ``$BIKELIB_LANGUAGE``, or English).
+
     Returns
     -------
     numpy.ndarray
@@ -85,7 +91,7 @@ def plot_manoeuvre(
     if axes is None:
         import matplotlib.pyplot as plt
 
-        _, axes = plt.subplots(2, 2, figsize=(7.0, 5.5), constrained_layout=True)
+        _fig, axes = plt.subplots(2, 2, figsize=(7.0, 5.5), constrained_layout=True)
     axes = np.asarray(axes).ravel()
     line = axes[0].plot(t, np.degrees(x[:, PATH_STATE["phi"]]), label=label, color=color)[0]
     axes[1].plot(t, np.degrees(x[:, PATH_STATE["delta"]]), color=line.get_color())
@@ -96,13 +102,19 @@ def plot_manoeuvre(
         axes[3].plot(v * t, reference, "--", color="0.5", lw=1)
     top_view(axes[3])
     for ax, ylabel in zip(
-        axes, ("roll angle [deg]", "steer angle [deg]", "steer torque [N m]", "y, to the right [m]")
+        axes,
+        (
+            _("roll angle [deg]", language),
+            _("steer angle [deg]", language),
+            _("steer torque [N m]", language),
+            _("y, to the right [m]", language),
+        ),
     ):
         ax.set_ylabel(ylabel)
     for ax in axes[:3]:
-        ax.set_xlabel("time [s]")
-    axes[3].set_xlabel("x, forward [m]")
-    axes[3].set_title("from above", fontsize=STYLE["axes.titlesize"])
+        ax.set_xlabel(_("time [s]", language))
+    axes[3].set_xlabel(_("x, forward [m]", language))
+    axes[3].set_title(_("from above", language), fontsize=STYLE["axes.titlesize"])
     if label is not None:
         fig = axes[0].figure
         for old in list(fig.legends):
