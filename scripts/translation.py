@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import re
-import shutil
 import sys
 from collections import Counter
 from collections.abc import Iterator
@@ -33,12 +32,16 @@ from pathlib import Path
 
 import nbformat
 import polib
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 LOCALES = ROOT / "locales"
 #: The pages whose prose is translated, as paths from the root (the API reference's own
-#: pages are translated too; the docstrings they show stay in English, as the code does).
-PAGE_GLOBS = ("notebooks/*.ipynb", "book/*.md", "book/api/*.md")
+#: pages are translated too; the docstrings they show stay in English, as the code does),
+#: and ``_toc.yml``: the parts' captions and the book's title (of ``_config.yml``).
+PAGE_GLOBS = ("notebooks/*.ipynb", "book/*.md", "book/api/*.md", "_toc.yml")
+#: The contexts of the book's structure: its title, a part's caption.
+TITLE, PART = "title", "part"
 #: Directives whose argument is a title, translated as a segment of its own.
 TITLED = frozenset(
     "admonition exercise hint note tip important warning seealso dropdown topic sidebar attention caution".split()
@@ -97,7 +100,12 @@ def segments(markdown: str) -> list[Segment]:
         in_code = bool(fences) and fences[-1][1] is None
         fence = _FENCE.match(line)
         if in_code:
-            if fence and fence.group(2) == fences[-1][0] and not fence.group(3) and not fence.group(5).strip():
+            if (
+                fence
+                and fence.group(2) == fences[-1][0]
+                and not fence.group(3)
+                and not fence.group(5).strip()
+            ):
                 fences.pop()
             i += 1
             continue
@@ -158,8 +166,8 @@ def translate_markdown(markdown: str, translate) -> str:
 _PROTECTED = re.compile(
     r"\{eval\}`[^`]*`"  # computed values
     r"|\{[\w:-]+\}`[^`]*`"  # roles (their targets are compared below)
-    r"|``[^`]+``|`[^`\n]+`"  # inline code
-    r"|\$\$.*?\$\$|\$[^$\n]+\$"  # math
+    r"|``[^`]+``|`[^`]+`"  # inline code (it may run over a line break)
+    r"|\$\$.*?\$\$|\$[^$]+\$"  # math (inline math may run over a line break)
     r"|\]\([^)\s]+\)"  # link addresses
 )
 _NUMBER = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?![\w])")
@@ -210,7 +218,9 @@ def page_messages(path: Path) -> list[Message]:
     """The messages of one page (a notebook or a Markdown file), in order, without repeats."""
     rel = path.relative_to(ROOT).as_posix()
     found: list[Message] = []
-    if path.suffix == ".ipynb":
+    if path.is_dir():
+        found = library_messages(path)
+    elif path.suffix == ".ipynb":
         nb = nbformat.read(path, as_version=4)
         for k, cell in enumerate(nb.cells):
             if cell.cell_type == "markdown":
@@ -221,6 +231,12 @@ def page_messages(path: Path) -> list[Message]:
                 alt = meta.get("image", {}).get("alt")
                 found += [Message(caption, CAPTION, f"{rel}:cell {k}")] if caption else []
                 found += [Message(alt, ALT, f"{rel}:cell {k}")] if alt else []
+    elif path.name == "_toc.yml":
+        title = yaml.safe_load((path.parent / "_config.yml").read_text(encoding="utf-8"))["title"]
+        found = [Message(title, TITLE, "_config.yml")]
+        found += [
+            Message(part["caption"], PART, rel) for part in _toc(path).get("parts", []) if "caption" in part
+        ]
     else:
         found = [Message(s.text, None, rel) for s in segments(path.read_text(encoding="utf-8"))]
     seen: set[tuple[str, str | None]] = set()
@@ -232,15 +248,45 @@ def page_messages(path: Path) -> list[Message]:
     return unique
 
 
+def _toc(path: Path) -> dict:
+    """The table of contents (``_toc.yml``) as a dict."""
+    return yaml.safe_load(path.read_text(encoding="utf-8"))
+
+
 def pages() -> list[Path]:
-    """The translated pages of the book, in a fixed order."""
-    return sorted(p for pattern in PAGE_GLOBS for p in ROOT.glob(pattern))
+    """The translated pages of the book, in a fixed order, and last the library (its figures' words)."""
+    return sorted(p for pattern in PAGE_GLOBS for p in ROOT.glob(pattern)) + [ROOT / "bikelib"]
 
 
 def catalogue_path(language: str, page: Path) -> Path:
-    """Where the catalogue of ``page`` lives: ``locales/<language>/LC_MESSAGES/<dir>/<name>.po``."""
+    """Where the catalogue of ``page`` lives: ``locales/<language>/LC_MESSAGES/<dir>/<name>.po``; the
+    library's is in the package, ``bikelib/locales/<language>/LC_MESSAGES/bikelib.po`` (:mod:`bikelib.i18n`)."""
+    if page.name == "bikelib" and page.is_dir():
+        return page / "locales" / language / "LC_MESSAGES" / "bikelib.po"
     rel = page.relative_to(ROOT).with_suffix(".po")
     return LOCALES / language / "LC_MESSAGES" / rel
+
+
+def library_messages(package: Path) -> list[Message]:
+    """The words of the library's figures: the literal first argument of every call of ``_`` in its code."""
+    import ast
+
+    found = []
+    for path in sorted(package.rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Name)
+                and node.func.id == "_"
+                and node.args
+                and isinstance(node.args[0], ast.Constant)
+                and isinstance(node.args[0].value, str)
+            ):
+                found.append(
+                    Message(node.args[0].value, None, f"{path.relative_to(ROOT).as_posix()}:{node.lineno}")
+                )
+    return found
 
 
 def update(language: str) -> dict[str, int]:
@@ -281,7 +327,9 @@ def update(language: str) -> dict[str, int]:
                 entry.msgstr, entry.flags = before.msgstr, list(before.flags)
                 entry.previous_msgid = before.previous_msgid
             else:
-                close = difflib.get_close_matches(m.msgid, [e.msgid for e in spare if e.msgctxt == m.msgctxt], 1, 0.6)
+                close = difflib.get_close_matches(
+                    m.msgid, [e.msgid for e in spare if e.msgctxt == m.msgctxt], 1, 0.6
+                )
                 if close:
                     before = next(e for e in spare if e.msgid == close[0])
                     entry.msgstr, entry.flags, entry.previous_msgid = before.msgstr, ["fuzzy"], before.msgid
@@ -309,7 +357,9 @@ def problems(language: str, only: str = "") -> list[str]:
         path = catalogue_path(language, page)
         rel = page.relative_to(ROOT).as_posix()
         if not path.exists():
-            found.append(f"{rel}: no catalogue {path.relative_to(ROOT)} (run: python scripts/translation.py update {language})")
+            found.append(
+                f"{rel}: no catalogue {path.relative_to(ROOT)} (run: python scripts/translation.py update {language})"
+            )
             continue
         entries = {(e.msgid, e.msgctxt): e for e in polib.pofile(str(path)) if not e.obsolete}
         for m in page_messages(page):
@@ -323,7 +373,9 @@ def problems(language: str, only: str = "") -> list[str]:
                 found.append(f"{head}: outdated (fuzzy: the English changed since it was translated)")
             elif form(e.msgstr) != form(e.msgid):
                 lost, added = form(e.msgid) - form(e.msgstr), form(e.msgstr) - form(e.msgid)
-                found.append(f"{head}: the translation changes its form: lost {dict(lost)}, added {dict(added)}")
+                found.append(
+                    f"{head}: the translation changes its form: lost {dict(lost)}, added {dict(added)}"
+                )
     return found
 
 
@@ -331,20 +383,35 @@ def translator(language: str, page: Path):
     """``translate(text, context=None)`` for one page: its catalogue's translation, or the text itself."""
     path = catalogue_path(language, page)
     entries = (
-        {(e.msgid, e.msgctxt): e.msgstr for e in polib.pofile(str(path)) if e.msgstr and not e.obsolete and "fuzzy" not in e.flags}
+        {
+            (e.msgid, e.msgctxt): e.msgstr
+            for e in polib.pofile(str(path))
+            if e.msgstr and not e.obsolete and "fuzzy" not in e.flags
+        }
         if path.exists()
         else {}
     )
     return lambda text, context=None: entries.get((text, context), text)
 
 
+def write_if_changed(path: Path, data: bytes) -> bool:
+    """Write ``data`` to ``path`` unless it holds them already (its time stays: Sphinx reads it
+    again only if it changed); whether it was written."""
+    if path.is_file() and path.read_bytes() == data:
+        return False
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
+    return True
+
+
 def apply(language: str, out: Path) -> list[Path]:
     """Write the translated pages into ``out`` (same relative paths); returns the pages written."""
     written = []
     for page in pages():
+        if page.is_dir():  # the library translates its own words (bikelib.i18n)
+            continue
         translate = translator(language, page)
         target = out / page.relative_to(ROOT)
-        target.parent.mkdir(parents=True, exist_ok=True)
         if page.suffix == ".ipynb":
             nb = nbformat.read(page, as_version=4)
             for cell in nb.cells:
@@ -356,9 +423,16 @@ def apply(language: str, out: Path) -> list[Path]:
                         meta["figure"]["caption"] = translate(meta["figure"]["caption"], CAPTION)
                     if "alt" in meta.get("image", {}):
                         meta["image"]["alt"] = translate(meta["image"]["alt"], ALT)
-            nbformat.write(nb, target)
+            text = nbformat.writes(nb) + "\n"
+        elif page.name == "_toc.yml":
+            toc = _toc(page)
+            for part in toc.get("parts", []):
+                if "caption" in part:
+                    part["caption"] = translate(part["caption"], PART)
+            text = yaml.safe_dump(toc, sort_keys=False, allow_unicode=True)
         else:
-            target.write_text(translate_markdown(page.read_text(encoding="utf-8"), translate), encoding="utf-8")
+            text = translate_markdown(page.read_text(encoding="utf-8"), translate)
+        write_if_changed(target, text.encode("utf-8"))
         written.append(target)
     return written
 
