@@ -21,7 +21,7 @@ from .validation import short_repr
 
 __all__ = ["LANGUAGES", "LANGUAGE_ENV", "language", "catalogue_path", "translations", "translate"]
 
-#: The languages of the library's words: English (the source) and Brazilian Portuguese.
+#: The languages of the library's words, English (the source) and Brazilian Portuguese.
 LANGUAGES = ("en", "pt_BR")
 #: The environment variable that sets the default language of the figures.
 LANGUAGE_ENV = "BIKELIB_LANGUAGE"
