@@ -30,10 +30,12 @@ shutil.copy(licence.locate(), dest / "LICENSE")
 endef
 export MATHJAX_COPY
 
-.PHONY: book test check lint bench bench-largest clean help mathjax student pdf tex-packages assignments grade key
+.PHONY: book book-pt translations test check lint bench bench-largest clean help mathjax student pdf tex-packages assignments grade key
 
 help:
-	@echo "make book   build the HTML site into _build/html (warnings are errors)"
+	@echo "make book   build the HTML site into _build/html (warnings are errors), English and,"
+	@echo "            under pt/, Portuguese (make book-pt: the Portuguese alone)"
+	@echo "make translations  bring locales/pt_BR in step with the English (locales/TRANSLATING.md)"
 	@echo "make test   the whole suite: lint, unit tests, doctests, every notebook (nbval),"
 	@echo "            the site, JupyterLab, student edition and wheel tests (after make book)"
 	@echo "make check  the quick loop (under a minute): lint (ruff, mypy), library tests, doctests,"
@@ -65,8 +67,21 @@ $(MATHJAX_STAMP): $(STAMP)
 
 mathjax: $(MATHJAX_STAMP)
 
+# Both editions: the English at the root of _build/html, then the Portuguese under pt/,
+# built from the same sources with their prose translated from locales/pt_BR
+# (scripts/translated_edition.py; make book-pt builds it alone).
 book: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/jupyter-book build . -W -n --keep-going
+	$(BIN)/python scripts/translated_edition.py pt_BR
+
+book-pt: $(STAMP) $(MATHJAX_STAMP)
+	$(BIN)/python scripts/translated_edition.py pt_BR
+
+# Bring the translation catalogues in step with the English after editing its prose: a
+# changed paragraph is marked fuzzy (locales/TRANSLATING.md).
+translations: $(STAMP)
+	$(BIN)/python scripts/translation.py update pt_BR
+	$(BIN)/python scripts/translation.py check pt_BR || true
 
 # Debian's packages that make pdf needs: XeLaTeX (the text has Greek letters),
 # latexmk, the LaTeX packages Sphinx uses, the FreeFont fonts and rsvg-convert

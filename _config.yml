@@ -66,6 +66,9 @@ sphinx:
     # book/_ext/student_edition.py: with student_edition true (make student), the pages are
     # written without their solutions, from this build's executions
     student_edition: book/_ext
+    # book/_ext/editions.py: every page links to the same page in the other language's edition
+    # (English at the root, Portuguese under pt/: scripts/translated_edition.py)
+    editions: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon

@@ -156,6 +156,7 @@ def visit_site(site: Path, base: str, context, screenshots: Path) -> dict[str, d
     it logs is filed under the page it is on. A redirect page (``index.html``) is followed.
     """
     chapters = {f"{p}.html" for p in toc_files()}
+    chapters |= {f"pt/{c}" for c in chapters if (site / "pt" / c).is_file()}  # the Portuguese edition too
     every = sorted(
         str(p.relative_to(site))
         for p in site.rglob("*.html")

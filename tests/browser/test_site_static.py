@@ -168,14 +168,26 @@ def test_mathjax_is_served_by_the_site(site):
 DOWNLOADS = {"book.pdf": 20_000_000, "bicycle-book-notebooks.zip": 2_000_000}
 
 
-def test_site_is_at_most_15_MB(site):
-    files = [p for p in site.rglob("*") if p.is_file() and str(p.relative_to(site)) not in DOWNLOADS]
-    size = sum(p.stat().st_size for p in files)
-    biggest = sorted(((p.stat().st_size, str(p.relative_to(site))) for p in files), reverse=True)[:5]
-    assert size <= MAX_SITE_BYTES, f"site is {size / 1e6:.1f} MB; largest files: {biggest}"
-    for name, bound in DOWNLOADS.items():
-        if (site / name).is_file():
-            assert (site / name).stat().st_size <= bound, name
+def test_each_edition_of_the_site_is_at_most_15_MB(site):
+    """The English edition (the root, with the theme's files both share) and the Portuguese one (pt/)."""
+    editions = {"English": site, "Portuguese": site / "pt"}
+    for edition, root in editions.items():
+        files = [
+            p
+            for p in root.rglob("*")
+            if p.is_file()
+            and p.relative_to(root).name not in DOWNLOADS
+            and not (root == site and p.relative_to(site).parts[0] == "pt")
+        ]
+        size = sum(p.stat().st_size for p in files)
+        biggest = sorted(((p.stat().st_size, str(p.relative_to(site))) for p in files), reverse=True)[:5]
+        assert size <= MAX_SITE_BYTES, (
+            f"the {edition} edition is {size / 1e6:.1f} MB; largest files: {biggest}"
+        )
+        for name, bound in DOWNLOADS.items():
+            if (root / name).is_file():
+                assert (root / name).stat().st_size <= bound, (edition, name)
+    assert (site / "pt" / "index.html").is_file(), "both editions are measured"
 
 
 def toc() -> dict:

@@ -1,0 +1,159 @@
+"""The Portuguese edition of the site (``_build/html/pt``, ``make book-pt``) against the English one.
+
+- Both editions have the same pages, and every page links to the same page of the other
+  edition, both ways, with its language named.
+- The Portuguese pages declare their language and leave no English paragraph in their main
+  text (by the share of English function words, code and math left out); the detector is
+  proved on English pages and on a planted paragraph.
+- Numbers are computed, not translated: the numbers of each page's main text are the same in
+  both editions, page by page.
+"""
+
+from __future__ import annotations
+
+import re
+from collections import Counter
+from pathlib import Path
+from urllib.parse import urljoin
+
+import pytest
+from bs4 import BeautifulSoup
+
+from tests.browser.conftest import skip_or_fail
+
+PREFIX = "pt"
+#: English words that Portuguese prose does not use; a paragraph mostly of other words is not English.
+ENGLISH_WORDS = frozenset(
+    "the of and is to in that with for are by which this at on from its it be an or not "
+    "their has have was were when where into than then these those there".split()
+)
+#: Share of English function words above which a paragraph of enough words reads as English.
+ENGLISH_SHARE = 0.12
+MIN_WORDS = 8
+
+
+@pytest.fixture(scope="module")
+def pt_site(site: Path) -> Path:
+    path = site / PREFIX
+    if not (path / "index.html").is_file():
+        skip_or_fail(f"the Portuguese edition is not built in {path}: run `make book-pt` after `make book`")
+    return path
+
+
+def book_pages(root: Path) -> set[str]:
+    """The pages of an edition (relative paths), without the other edition's, search and index."""
+    return {
+        p.relative_to(root).as_posix()
+        for p in root.rglob("*.html")
+        if p.relative_to(root).parts[0] not in ("_static", PREFIX, "_sources", "_images")
+        and p.name not in ("search.html", "genindex.html", "py-modindex.html")
+        and p.relative_to(root).as_posix() != "index.html"  # the redirect to the introduction
+    }
+
+
+def soup(path: Path) -> BeautifulSoup:
+    return BeautifulSoup(path.read_text(encoding="utf-8"), "html.parser")
+
+
+def main_text_blocks(page: BeautifulSoup) -> list[str]:
+    """The prose of a page's article: paragraphs, list items, headings, captions, table cells.
+
+    Left out: code, math, cell outputs, the edition link, quotations (a quoted reference keeps
+    its title), and the library's docstrings on the API pages (its module docstrings and
+    members, English as the code is): a module's docstring starts at its ``module-`` target,
+    and runs to the next heading.
+    """
+    article = page.find("article") or page
+    for target in article.select('[id^="module-"]'):
+        for tag in [target, *target.find_next_siblings()]:
+            if tag.name in ("h1", "h2", "h3", "h4", "section"):
+                break
+            tag.decompose()
+    for tag in article.select(
+        "pre, code, .math, .MathJax, mjx-container, div.cell_output, div.output, dl.py, "
+        "p.bk-edition, .headerlink, span.eqno, .citation, .bibliography, div.highlight, blockquote"
+    ):
+        tag.decompose()
+    blocks = []
+    for tag in article.find_all(["p", "li", "h1", "h2", "h3", "h4", "figcaption", "td", "th", "dt", "dd"]):
+        if tag.find(["p", "li"]):  # its paragraphs are counted on their own
+            continue
+        text = " ".join(tag.get_text(" ").split())
+        text = re.sub(r"\$[^$]*\$|\\\(.*?\\\)", " ", text)
+        if text:
+            blocks.append(text)
+    return blocks
+
+
+def english_blocks(blocks: list[str]) -> list[str]:
+    """The blocks that read as English: enough words, and a high share of English function words."""
+    found = []
+    for text in blocks:
+        words = re.findall(r"[a-zA-Zà-úÀ-Ú]+", text.lower())
+        if len(words) >= MIN_WORDS and sum(w in ENGLISH_WORDS for w in words) / len(words) > ENGLISH_SHARE:
+            found.append(text)
+    return found
+
+
+def numbers(blocks: list[str]) -> Counter:
+    """The numbers written in a page's main text."""
+    return Counter(n for text in blocks for n in re.findall(r"(?<![\w.])\d+(?:\.\d+)?", text))
+
+
+def test_both_editions_have_the_same_pages(site, pt_site):
+    english, portuguese = book_pages(site), book_pages(pt_site)
+    assert len(english) > 30
+    assert english == portuguese
+
+
+def test_every_page_links_to_the_same_page_in_the_other_language(site, pt_site):
+    for rel in sorted(book_pages(site)):
+        for root, tag, other_root in ((site, "pt-BR", pt_site), (pt_site, "en", site)):
+            page = soup(root / rel)
+            links = page.select("a.bk-edition-link")
+            assert [a["hreflang"] for a in links] == [tag], rel
+            target = (root / rel).parent / links[0]["href"]
+            assert target.resolve() == (other_root / rel).resolve(), (rel, links[0]["href"])
+            assert page.select_one(f'link[rel="alternate"][hreflang="{tag}"]'), rel
+            assert urljoin("x/", links[0]["href"])  # a relative address: works offline
+
+
+def test_the_portuguese_pages_say_their_language(pt_site, site):
+    assert soup(pt_site / "book" / "intro.html").html["lang"] in ("pt-BR", "pt_BR", "pt")
+    assert soup(site / "book" / "intro.html").html["lang"] == "en"
+
+
+def test_the_english_detector_sees_english_pages_and_a_planted_paragraph(site):
+    """Positive control: the English chapters read as English, and so does a planted paragraph."""
+    english = english_blocks(main_text_blocks(soup(site / "notebooks" / "06_eigenvalues_vs_speed.html")))
+    assert len(english) >= 10
+    planted = (
+        "A bicicleta é autoestável. The bicycle is self-stable between the weave and the capsize speeds."
+    )
+    portuguese = "A bicicleta é autoestável entre as velocidades de weave e de capsize, como mostra a figura."
+    assert english_blocks([planted, portuguese]) == [planted]
+
+
+def test_no_english_paragraph_is_left_in_the_portuguese_edition(pt_site):
+    left = {}
+    for rel in sorted(book_pages(pt_site)):
+        found = english_blocks(main_text_blocks(soup(pt_site / rel)))
+        if found:
+            left[rel] = [text[:100] for text in found]
+    assert not left, f"English left in {len(left)} page(s): {left}"
+
+
+def test_the_number_check_sees_a_number_typed_differently():
+    """Positive control: a value retyped (4.29 for 4.30) or dropped is a difference."""
+    assert numbers(["a velocidade é 4.30 m/s em 2 casos"]) == numbers(["the speed is 4.30 m/s in 2 cases"])
+    assert numbers(["a velocidade é 4.29 m/s em 2 casos"]) != numbers(["the speed is 4.30 m/s in 2 cases"])
+    assert numbers(["a velocidade é de alguns m/s"]) != numbers(["the speed is 4.30 m/s"])
+
+
+def test_every_page_shows_the_same_numbers_in_both_editions(site, pt_site):
+    differ = {}
+    for rel in sorted(book_pages(site)):
+        en, pt = numbers(main_text_blocks(soup(site / rel))), numbers(main_text_blocks(soup(pt_site / rel)))
+        if en != pt:
+            differ[rel] = {"only English": dict(en - pt), "only Portuguese": dict(pt - en)}
+    assert not differ, differ
