@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ArgumentError
+from .i18n import N_
 from .model import eigenvalues
 from .modes import TrackedModes, track_modes
 from .parameters import BenchmarkParameters
@@ -88,17 +89,17 @@ class Control:
 #: benchmark on both sides: a negative trail, an upright steer axis, wheels
 #: that do not spin.
 CONTROLS: tuple[Control, ...] = (
-    Control("mB", "rear-frame mass", "m_B", "kg", 30.0, 200.0, 0.5, "mB"),
-    Control("c", "trail", "c", "m", -0.05, 0.3, 0.001, "c"),
-    Control("lam", "steer-axis tilt", "λ", "deg", 0.0, 45.0, 0.1, "lam", scale=180.0 / math.pi),
-    Control("w", "wheelbase", "w", "m", 0.6, 1.5, 0.005, "w"),
-    Control("hB", "rear-frame centre-of-mass height", "−z_B", "m", 0.3, 1.4, 0.005, "zB", scale=-1.0),
-    Control("IRyy", "rear wheel spin inertia", "I_Ryy", "kg m²", 0.0, 0.12, 0.001, "IRyy", spin=True),
-    Control("IFyy", "front wheel spin inertia", "I_Fyy", "kg m²", 0.0, 0.28, 0.001, "IFyy", spin=True),
+    Control("mB", N_("rear-frame mass"), "m_B", "kg", 30.0, 200.0, 0.5, "mB"),
+    Control("c", N_("trail"), "c", "m", -0.05, 0.3, 0.001, "c"),
+    Control("lam", N_("steer-axis tilt"), "λ", "deg", 0.0, 45.0, 0.1, "lam", scale=180.0 / math.pi),
+    Control("w", N_("wheelbase"), "w", "m", 0.6, 1.5, 0.005, "w"),
+    Control("hB", N_("rear-frame centre-of-mass height"), "−z_B", "m", 0.3, 1.4, 0.005, "zB", scale=-1.0),
+    Control("IRyy", N_("rear wheel spin inertia"), "I_Ryy", "kg m²", 0.0, 0.12, 0.001, "IRyy", spin=True),
+    Control("IFyy", N_("front wheel spin inertia"), "I_Fyy", "kg m²", 0.0, 0.28, 0.001, "IFyy", spin=True),
 )
 
 #: The slider of the speed [m/s] at which the explorers mark the eigenvalues (its ``parameter`` is empty).
-SPEED = Control("v", "forward speed", "v", "m/s", 0.0, 10.0, 0.1, "")
+SPEED = Control("v", N_("forward speed"), "v", "m/s", 0.0, 10.0, 0.1, "")
 
 #: The speeds of the explorers' eigenvalue plots [m/s].
 EXPLORER_SPEEDS = np.linspace(SPEED.minimum, SPEED.maximum, 201)

@@ -19,7 +19,7 @@ from pathlib import Path
 from .errors import ArgumentError, ArgumentTypeError
 from .validation import short_repr
 
-__all__ = ["LANGUAGES", "LANGUAGE_ENV", "language", "catalogue_path", "translations", "translate"]
+__all__ = ["LANGUAGES", "LANGUAGE_ENV", "language", "catalogue_path", "translations", "translate", "N_"]
 
 #: The languages of the library's words, English (the source) and Brazilian Portuguese.
 LANGUAGES = ("en", "pt_BR")
@@ -142,3 +142,27 @@ def translate(text: str, language_: str | None = None) -> str:
     ('velocidade v [m/s]', 'speed v [m/s]')
     """
     return translations(language(language_)).get(text, text)
+
+
+def N_(text: str) -> str:
+    """Mark ``text`` as a message of the catalogue where it is written, to be translated where it is shown.
+
+    The gettext convention for words defined in one place and shown in another (the
+    explorer's slider names, translated by :func:`bikelib.javascript.site_constants`).
+
+    Parameters
+    ----------
+    text
+        The English words.
+
+    Returns
+    -------
+    str
+        ``text`` itself.
+
+    Examples
+    --------
+    >>> N_("trail"), translate(N_("trail"), "pt_BR")
+    ('trail', 'trilha')
+    """
+    return text

@@ -428,7 +428,10 @@ def site_constants() -> dict[str, object]:
         ``speeds``: the plots' speeds (:data:`bikelib.explorer.EXPLORER_SPEEDS`)
         as ``[first, last, count]`` [m/s];
         ``rules``: what the browser checks, from the library
-        (:func:`physical_rules_data`).
+        (:func:`physical_rules_data`); ``words``: the library's words in the
+        language of the edition being built (:func:`bikelib.i18n.language`;
+        empty for English), which the explorer shows, with the sliders'
+        labels translated.
 
     Examples
     --------
@@ -443,6 +446,7 @@ def site_constants() -> dict[str, object]:
     from matplotlib.colors import to_hex
 
     from .explorer import CONTROLS, EXPLORER_SPEEDS, control_values
+    from .i18n import language, translate, translations
     from .plotting import MODE_COLORS
     from .thesis import THESIS_TABLE_2
     from .validation import MAX_SPEED
@@ -452,9 +456,13 @@ def site_constants() -> dict[str, object]:
         "thesis_table_2": [[m, lo, hi] for m, (lo, hi) in THESIS_TABLE_2.items()],
         "mode_colors": {k: to_hex(c) for k, c in MODE_COLORS.items()},
         "max_speed": MAX_SPEED,
-        "controls": [{**asdict(c), "default": control_values(benchmark())[c.key]} for c in CONTROLS],
+        "controls": [
+            {**asdict(c), "label": translate(c.label), "default": control_values(benchmark())[c.key]}
+            for c in CONTROLS
+        ],
         "speeds": [float(EXPLORER_SPEEDS[0]), float(EXPLORER_SPEEDS[-1]), len(EXPLORER_SPEEDS)],
         "rules": physical_rules_data(),
+        "words": translations(language()),
     }
 
 

@@ -169,6 +169,8 @@ _PROTECTED = re.compile(
     r"|``[^`]+``|`[^`]+`"  # inline code (it may run over a line break)
     r"|\$\$.*?\$\$|\$[^$]+\$"  # math (inline math may run over a line break)
     r"|\]\([^)\s]+\)"  # link addresses
+    r"|\{\w+\}"  # the placeholders of the library's messages ({v} m/s)
+    r"|</?\w+>"  # HTML tags in the library's messages (I<sub>Ryy</sub>)
 )
 _NUMBER = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?![\w])")
 
@@ -267,18 +269,31 @@ def catalogue_path(language: str, page: Path) -> Path:
     return LOCALES / language / "LC_MESSAGES" / rel
 
 
+#: The site's scripts whose words are the library's (``t("...")`` in them; ``site_constants()["words"]``).
+SITE_SCRIPTS = ("book/_static/explorer.js",)
+_JS_MESSAGE = re.compile(r'\bt\(\s*"((?:[^"\\]|\\.)*)"')
+
+
 def library_messages(package: Path) -> list[Message]:
-    """The words of the library's figures: the literal first argument of every call of ``_`` in its code."""
+    """The library's words: the literal first argument of every call of ``_`` or ``N_`` in its code,
+    and of ``t`` in the site's scripts that show them (:data:`SITE_SCRIPTS`)."""
     import ast
 
     found = []
+    for rel in SITE_SCRIPTS:
+        script = package.parent / rel
+        if script.is_file():
+            text = script.read_text(encoding="utf-8")
+            for match in _JS_MESSAGE.finditer(text):
+                line = text.count("\n", 0, match.start()) + 1
+                found.append(Message(match.group(1).replace('\\"', '"'), None, f"{rel}:{line}"))
     for path in sorted(package.rglob("*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for node in ast.walk(tree):
             if (
                 isinstance(node, ast.Call)
                 and isinstance(node.func, ast.Name)
-                and node.func.id == "_"
+                and node.func.id in ("_", "N_")
                 and node.args
                 and isinstance(node.args[0], ast.Constant)
                 and isinstance(node.args[0].value, str)

@@ -31,6 +31,13 @@
 
   const fmt = (x, digits) => (Number.isFinite(x) ? x.toFixed(digits) : "∞");
 
+  /** The explorer's words in the page's language: the library's catalogue for the edition being
+   *  built (site_constants()["words"], bikelib.i18n), {name} filled in from values. */
+  function t(text, values = {}) {
+    const words = (window.bikelib && window.bikelib.constants.words) || {};
+    return (words[text] || text).replace(/\{(\w+)\}/g, (_, name) => String(values[name]));
+  }
+
   function el(tag, attrs, parent, ns) {
     const e = ns ? document.createElementNS(SVG, tag) : document.createElement(tag);
     for (const [k, v] of Object.entries(attrs || {})) {
@@ -84,7 +91,7 @@
         svgEl("text", { class: "bx-tick", x: this.m.l - 6, y: yy + 5, "text-anchor": "end", text: String(y) }, axes);
       }
       svgEl("rect", { class: "bx-frame", x: this.m.l, y: this.m.t, width: this.W - this.m.l - this.m.r, height: this.H - this.m.t - this.m.b }, axes);
-      svgEl("text", { class: "bx-label", x: (this.m.l + this.W - this.m.r) / 2, y: this.H - 6, "text-anchor": "middle", text: "speed v [m/s]" }, axes);
+      svgEl("text", { class: "bx-label", x: (this.m.l + this.W - this.m.r) / 2, y: this.H - 6, "text-anchor": "middle", text: t("speed v [m/s]") }, axes);
       svgEl("text", { class: "bx-label", x: this.m.l, y: 20, text: ylabel }, axes);
       const lines = svgEl("g", { "clip-path": `url(#${id}-clip)` }, this.svg);
       this.lines = {};
@@ -130,7 +137,7 @@
       this.H = (this.h1 + 0.4) * this.k;
       const wrap = el("div", { class: "bx-side" }, parent);
       this.svg = svgEl("svg", { viewBox: `0 0 ${this.W} ${this.H}`, role: "img", "aria-labelledby": `${id}-title ${id}-desc`, id }, wrap);
-      svgEl("title", { id: `${id}-title`, text: "The bicycle to scale, seen from its right side" }, this.svg);
+      svgEl("title", { id: `${id}-title`, text: t("The bicycle to scale, seen from its right side") }, this.svg);
       this.desc = svgEl("desc", { id: `${id}-desc` }, this.svg);
       this.g = svgEl("g", {}, this.svg);
       const X = (x) => (x - this.x0) * this.k;
@@ -306,10 +313,10 @@
       for (const dy of [-26, -44, -62, -90, -120]) heights.push([bx, by + dy, "middle"], [bx + 10, by + dy, "start"], [bx - 10, by + dy, "end"]);
       heights.push([8, 24, "start"], [8, 48, "start"]); // the drawing's top left corner, above the rear wheel
       this.settle(P.heightText, heights, points, placed);
-      this.desc.textContent =
-        `Wheelbase ${p.w.toFixed(3)} m, trail ${p.c.toFixed(3)} m, steer axis tilted ` +
-        `${((p.lam * 180) / Math.PI).toFixed(1)} degrees from the vertical, rear frame centre of mass ` +
-        `${geo.com_B[1].toFixed(3)} m high, ${p.mB} kg.`;
+      this.desc.textContent = t(
+        "Wheelbase {w} m, trail {c} m, steer axis tilted {lam} degrees from the vertical, rear frame centre of mass {h} m high, {m} kg.",
+        { w: p.w.toFixed(3), c: p.c.toFixed(3), lam: ((p.lam * 180) / Math.PI).toFixed(1), h: geo.com_B[1].toFixed(3), m: p.mB },
+      );
     }
   }
 
@@ -332,7 +339,7 @@
     root.classList.add("bx-ready");
     if (compact) root.classList.add("bx-compact");
 
-    const controls = el("div", { class: "bx-controls", role: "group", "aria-label": "Parameters of the bicycle" }, root);
+    const controls = el("div", { class: "bx-controls", role: "group", "aria-label": t("Parameters of the bicycle") }, root);
     const inputs = {};
     for (const c of CONTROLS.filter((c) => !compact || shown.includes(c.key))) {
       const row = el("div", { class: "bx-row" + (c.spin ? " bx-spin-row" : "") }, controls);
@@ -343,11 +350,11 @@
     }
     const spinRow = el("div", { class: "bx-row bx-switch" }, controls);
     const spin = el("input", { type: "checkbox", id: "bx-spin", role: "switch", checked: "" }, spinRow);
-    el("label", { for: "bx-spin", html: "spinning wheels (off: I<sub>Ryy</sub> = I<sub>Fyy</sub> = 0, no gyroscopic effect)" }, spinRow);
-    const buttons = el("div", { class: "bx-buttons", role: "group", "aria-label": "Preset bicycles" }, controls);
-    const reset = el("button", { type: "button", id: "bx-reset", text: "Reset: benchmark" }, buttons);
+    el("label", { for: "bx-spin", html: t("spinning wheels (off: I<sub>Ryy</sub> = I<sub>Fyy</sub> = 0, no gyroscopic effect)") }, spinRow);
+    const buttons = el("div", { class: "bx-buttons", role: "group", "aria-label": t("Preset bicycles") }, controls);
+    const reset = el("button", { type: "button", id: "bx-reset", text: t("Reset: benchmark") }, buttons);
     const presets = (compact ? [] : C.thesis_table_2).map(([mass, lo, hi]) =>
-      el("button", { type: "button", class: "bx-preset", "data-mass": mass, text: `mB = ${mass} kg`, title: `the benchmark with mB = ${mass} kg (the thesis prints ${lo.toFixed(2)} to ${hi.toFixed(2)} m/s)` }, buttons),
+      el("button", { type: "button", class: "bx-preset", "data-mass": mass, text: `mB = ${mass} kg`, title: t("the benchmark with mB = {mass} kg (the thesis prints {lo} to {hi} m/s)", { mass, lo: lo.toFixed(2), hi: hi.toFixed(2) }) }, buttons),
     );
 
     // what the sliders change, together: on a phone it stays on screen above the sliders
@@ -361,9 +368,9 @@
       capsize: { color: colors.capsize, dash: "7 4" },
       caster: { color: colors.caster, dash: "8 3 2 3" },
     };
-    const re = new Plot(figures, "bx-real", "Real parts of the eigenvalues against speed", "Re(s) [1/s]", RE_RANGE, styles, V_MAX);
+    const re = new Plot(figures, "bx-real", t("Real parts of the eigenvalues against speed"), "Re(s) [1/s]", RE_RANGE, styles, V_MAX);
     const legend = el("p", { class: "bx-legend" }, view);
-    const im = compact ? null : new Plot(root, "bx-imag", "Imaginary parts of the eigenvalues against speed", "Im(s) [rad/s]", IM_RANGE, styles, V_MAX);
+    const im = compact ? null : new Plot(root, "bx-imag", t("Imaginary parts of the eigenvalues against speed"), "Im(s) [rad/s]", IM_RANGE, styles, V_MAX);
     for (const [name, style, text] of [
       ["weave", styles.weave0, "weave"],
       ["capsize", styles.capsize, "capsize"],
@@ -374,9 +381,9 @@
       svgEl("line", { x1: 0, x2: 30, y1: 5, y2: 5, stroke: style.color, "stroke-width": 2.5, "stroke-dasharray": style.dash }, s);
       el("span", { text: ` ${text}` }, item);
     }
-    el("span", { class: "bx-key bx-key-band", html: '<span class="bx-swatch" aria-hidden="true"></span> self-stable' }, legend);
+    el("span", { class: "bx-key bx-key-band", html: `<span class="bx-swatch" aria-hidden="true"></span> ${t("self-stable")}` }, legend);
     const side = new Side(root, "bx-bicycle");
-    el("p", { class: "bx-caption", text: "To scale: centres of mass of the rear frame and rider (B), the front frame (H) and the whole bicycle (T); the steer axis dash-dotted." }, root);
+    el("p", { class: "bx-caption", text: t("To scale: centres of mass of the rear frame and rider (B), the front frame (H) and the whole bicycle (T); the steer axis dash-dotted.") }, root);
 
     function show() {
       for (const { c, range, number } of Object.values(inputs)) {
@@ -398,9 +405,9 @@
       try {
         ({ modes, stable, geometry: geo } = lib.view(p, SPEEDS)); // the bicycle checked once
       } catch (e) {
-        error.textContent = `This bicycle is refused: ${e.message}`;
+        error.textContent = t("This bicycle is refused: {message}", { message: e.message });
         error.hidden = false;
-        result.textContent = "No stable range: the bicycle is refused (below); the figures show the last one accepted.";
+        result.textContent = t("No stable range: the bicycle is refused (below); the figures show the last one accepted.");
         result.dataset.vWeave = result.dataset.vCapsize = "";
         root.classList.add("bx-refused");
         return;
@@ -420,19 +427,31 @@
         im.shade(stable);
       }
       const thesis = C.thesis_table_2.find(([mass]) => sameBicycle({ ...BENCHMARK, mB: mass }));
-      const printed = thesis ? ` The thesis' Table 2 prints ${thesis[1].toFixed(2)} to ${thesis[2].toFixed(2)} m/s for mB = ${thesis[0]} kg.` : "";
+      const printed = thesis
+        ? " " + t("The thesis' Table 2 prints {lo} to {hi} m/s for mB = {mass} kg.", { lo: thesis[1].toFixed(2), hi: thesis[2].toFixed(2), mass: thesis[0] })
+        : "";
       let text;
-      if (stable === null) text = "Never self-stable: at every speed an eigenvalue has a positive real part.";
-      else if (stable[1] === Infinity) text = `Self-stable from v_weave = ${fmt(stable[0], 4)} m/s at every higher speed (v_capsize = ∞).`;
-      else text = `Self-stable from v_weave = ${fmt(stable[0], 4)} m/s to v_capsize = ${fmt(stable[1], 4)} m/s.`;
-      const beyond = stable && stable[0] >= V_MAX ? ` (beyond the ${V_MAX} m/s drawn)` : "";
+      if (stable === null) text = t("Never self-stable: at every speed an eigenvalue has a positive real part.");
+      else if (stable[1] === Infinity) text = t("Self-stable from v_weave = {v} m/s at every higher speed (v_capsize = ∞).", { v: fmt(stable[0], 4) });
+      else text = t("Self-stable from v_weave = {v} m/s to v_capsize = {w} m/s.", { v: fmt(stable[0], 4), w: fmt(stable[1], 4) });
+      const beyond = stable && stable[0] >= V_MAX ? " " + t("(beyond the {v} m/s drawn)", { v: V_MAX }) : "";
       result.textContent = text.replace(/\.$/, `${beyond}.`) + printed;
       result.dataset.vWeave = stable ? stable[0] : "";
       result.dataset.vCapsize = stable ? stable[1] : "";
-      const band = stable ? `; shaded: self-stable from ${fmt(stable[0], 2)} to ${fmt(stable[1], 2)} m/s` : "; never self-stable";
+      const band = stable
+        ? "; " + t("shaded: self-stable from {v} to {w} m/s", { v: fmt(stable[0], 2), w: fmt(stable[1], 2) })
+        : "; " + t("never self-stable");
       const w5 = modes.weave[Math.round((5 - vFirst) / ((vLast - vFirst) / (vCount - 1)))][0];
-      re.desc.textContent = `Real parts of the weave (red, solid), capsize (blue, dashed) and caster (green, dash-dot) eigenvalues from 0 to 10 m/s${band}. At 5 m/s the weave's real part is ${w5[0].toFixed(3)} 1/s.`;
-      if (im) im.desc.textContent = `Imaginary parts: the weave's frequency (red); capsize and caster are real${band}. At 5 m/s the weave's frequency is ${Math.abs(w5[1]).toFixed(3)} rad/s.`;
+      re.desc.textContent = t(
+        "Real parts of the weave (red, solid), capsize (blue, dashed) and caster (green, dash-dot) eigenvalues from 0 to 10 m/s{band}. At 5 m/s the weave's real part is {re} 1/s.",
+        { band, re: w5[0].toFixed(3) },
+      );
+      if (im) {
+        im.desc.textContent = t(
+          "Imaginary parts: the weave's frequency (red); capsize and caster are real{band}. At 5 m/s the weave's frequency is {im} rad/s.",
+          { band, im: Math.abs(w5[1]).toFixed(3) },
+        );
+      }
       side.draw(p, geo);
       root.dataset.updateMs = (performance.now() - t0).toFixed(3);
       root.dataset.updates = String(Number(root.dataset.updates || 0) + 1);

@@ -157,3 +157,38 @@ def test_every_page_shows_the_same_numbers_in_both_editions(site, pt_site):
         if en != pt:
             differ[rel] = {"only English": dict(en - pt), "only Portuguese": dict(pt - en)}
     assert not differ, differ
+
+
+EXPLORER_PAGE = "notebooks/08_design_and_explorer.html"
+
+
+def explorer_words(browser_context, url: str) -> dict[str, str]:
+    """What the explorer on ``url`` says: its result, first slider's label, reset button and plot title."""
+    page = browser_context.new_page()
+    page.goto(url, wait_until="load")
+    page.wait_for_function("window.bikelib && document.querySelector('#bx-result')?.textContent")
+    words = page.evaluate(
+        """() => ({
+          result: document.querySelector('#bx-result').textContent,
+          label: document.querySelector('#bx-mB-label').textContent,
+          reset: document.querySelector('#bx-reset').textContent,
+          plot: document.querySelector('#bx-real-title').textContent,
+          vWeave: document.querySelector('#bx-result').dataset.vWeave,
+        })"""
+    )
+    page.close()
+    return words
+
+
+def test_the_explorer_speaks_the_edition_s_language_and_computes_the_same(site_url, pt_site, browser_context):
+    """The explorer's words come from the library's catalogue for the edition; its numbers do not change."""
+    en = explorer_words(browser_context, site_url + EXPLORER_PAGE)
+    pt = explorer_words(browser_context, site_url + f"{PREFIX}/" + EXPLORER_PAGE)
+    assert en["result"].startswith("Self-stable from v_weave = ") and en["reset"] == "Reset: benchmark"
+    assert (
+        pt["result"].startswith("Autoestável de v_weave = ")
+        and pt["reset"] == "Restaurar: bicicleta de referência"
+    )
+    assert pt["label"].startswith("massa do quadro") and pt["plot"].startswith("Partes reais dos autovalores")
+    assert pt["vWeave"] == en["vWeave"] and numbers([pt["result"]]) == numbers([en["result"]])
+    assert english_blocks([pt["result"], pt["plot"]]) == []
