@@ -84,9 +84,9 @@ translations: $(STAMP)
 	$(BIN)/python scripts/translation.py check pt_BR || true
 
 # Debian's packages that make pdf needs: XeLaTeX (the text has Greek letters),
-# latexmk, the LaTeX packages Sphinx uses, the FreeFont fonts and rsvg-convert
-# (SVG figures to PDF).
-TEX_PACKAGES := latexmk texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended \
+# latexmk, the LaTeX packages Sphinx uses, Portuguese hyphenation (the Portuguese
+# edition), the FreeFont fonts and rsvg-convert (SVG figures to PDF).
+TEX_PACKAGES := latexmk texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended texlive-lang-portuguese \
                 texlive-xetex texlive-plain-generic fonts-freefont-otf librsvg2-bin
 
 tex-packages:
@@ -99,6 +99,9 @@ pdf: $(STAMP) $(MATHJAX_STAMP)
 	  echo "make pdf: $$tool is missing; install TeX with: sudo apt-get install $(TEX_PACKAGES)"; exit 1; }; done
 	$(BIN)/jupyter-book build . --builder pdflatex -W -n --keep-going
 	@if [ -d _build/html ]; then cp _build/latex/book.pdf _build/html/book.pdf; fi
+	@kpsewhich hyph-pt.tex >/dev/null || { \
+	  echo "make pdf: Portuguese hyphenation is missing; install it with: sudo apt-get install texlive-lang-portuguese"; exit 1; }
+	$(BIN)/python scripts/translated_edition.py pt_BR --pdf
 
 # Two processes (pytest-xdist): the JupyterLab, nbval and site tests run side by
 # side; --dist loadscope keeps each module (and each notebook's cells) on one.

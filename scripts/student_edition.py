@@ -174,7 +174,8 @@ def student_config(src: Path, out: Path) -> Path:
     conf = yaml.safe_load((Path(src) / "_config.yml").read_text(encoding="utf-8"))
     conf["title"] = f"{conf.get('title', 'Book')} (student edition)"
     conf.setdefault("sphinx", {}).setdefault("config", {})["student_edition"] = True
-    conf["sphinx"]["config"]["edition_links"] = []  # the student edition is English only, for now
+    if "editions" in (conf["sphinx"].get("local_extensions") or {}):
+        conf["sphinx"]["config"]["edition_links"] = []  # the student edition is English only, for now
     # Jupyter Book finds local extensions from the configuration file's folder, not the sources'
     local = conf["sphinx"].get("local_extensions") or {}
     conf["sphinx"]["local_extensions"] = {name: str((Path(src) / d).resolve()) for name, d in local.items()}

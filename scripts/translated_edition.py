@@ -90,6 +90,18 @@ def build(language: str, out: Path) -> int:
     return subprocess.run(command, env=env).returncode
 
 
+def build_pdf(language: str, out: Path, site: Path) -> int:
+    """The edition's PDF (after its HTML build: the same doctrees, nothing executed again), copied to
+    ``book.pdf`` in its part of the site; the exit status of ``jupyter-book``."""
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    env["BIKELIB_LANGUAGE"] = language
+    command = ["jupyter-book", "build", str(out), "--builder", "pdflatex", "-W", "-n", "--keep-going"]
+    status = subprocess.run(command, env=env).returncode
+    if status == 0 and (site / PREFIXES[language]).is_dir():
+        shutil.copy2(out / "_build" / "latex" / "book.pdf", site / PREFIXES[language] / "book.pdf")
+    return status
+
+
 def publish(language: str, out: Path, site: Path) -> Path:
     """Copy the edition's HTML into the site, at its prefix; returns where.
 
@@ -144,7 +156,19 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("language", choices=[k for k in PREFIXES if k != "en"])
     parser.add_argument("--site", type=Path, default=ROOT / "_build" / "html", help="the English site")
+    parser.add_argument("--pdf", action="store_true", help="the edition's PDF (after its HTML build)")
     args = parser.parse_args(argv)
+    out = ROOT / "_build" / args.language / "src"
+    if args.pdf:
+        if not (out / "_build" / ".doctrees").is_dir():
+            print(f"{args.language} edition: build its site first (make book)", file=sys.stderr)
+            return 2
+        status = build_pdf(args.language, out, args.site)
+        print(
+            f"{args.language} edition: the PDF "
+            + ("failed" if status else f"is {args.site / PREFIXES[args.language] / 'book.pdf'}")
+        )
+        return status
     if problems := translation.problems(args.language):
         print(
             f"{len(problems)} message(s) not ready, shown in English:",
@@ -152,7 +176,6 @@ def main(argv: list[str] | None = None) -> int:
             sep="\n  ",
             file=sys.stderr,
         )
-    out = ROOT / "_build" / args.language / "src"
     if status := build(args.language, out):
         print(f"{args.language} edition: the build failed (exit status {status})", file=sys.stderr)
         return status

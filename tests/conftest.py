@@ -132,7 +132,8 @@ def dependency_paths() -> list[str]:
     paths = [*site.getsitepackages(), sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]]
     for requirement in project["dependencies"]:
         spec = importlib.util.find_spec(requirement)
-        paths += [str(Path(location).parent) for location in spec.submodule_search_locations]
+        locations = spec.submodule_search_locations or [spec.origin]  # a package, or one module (polib)
+        paths += [str(Path(location).parent) for location in locations]
     assert not any(Path(p).resolve() == ROOT for p in paths)
     return list(dict.fromkeys(p for p in paths if Path(p).is_dir()))
 

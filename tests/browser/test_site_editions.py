@@ -192,3 +192,18 @@ def test_the_explorer_speaks_the_edition_s_language_and_computes_the_same(site_u
     assert pt["label"].startswith("massa do quadro") and pt["plot"].startswith("Partes reais dos autovalores")
     assert pt["vWeave"] == en["vWeave"] and numbers([pt["result"]]) == numbers([en["result"]])
     assert english_blocks([pt["result"], pt["plot"]]) == []
+
+
+def test_the_portuguese_pdf_is_the_portuguese_book(site, pt_site):
+    """make pdf builds both editions' PDFs; the Portuguese one has the Portuguese chapters."""
+    from pypdf import PdfReader
+
+    for root in (site, pt_site):
+        if not (root / "book.pdf").is_file():
+            skip_or_fail(f"{root / 'book.pdf'} is missing: run `make pdf` after `make book`")
+    english, portuguese = PdfReader(site / "book.pdf"), PdfReader(pt_site / "book.pdf")
+    pt_text = " ".join(page.extract_text() for page in portuguese.pages[:20])
+    en_text = " ".join(page.extract_text() for page in english.pages[:20])
+    assert "CAPÍTULO" in pt_text and "bicicleta de referência" in pt_text
+    assert "CAPÍTULO" not in en_text and "benchmark bicycle" in en_text
+    assert abs(len(portuguese.pages) - len(english.pages)) < 0.2 * len(english.pages)
