@@ -207,3 +207,26 @@ def test_the_portuguese_pdf_is_the_portuguese_book(site, pt_site):
     assert "CAPÍTULO" in pt_text and "bicicleta de referência" in pt_text
     assert "CAPÍTULO" not in en_text and "benchmark bicycle" in en_text
     assert abs(len(portuguese.pages) - len(english.pages)) < 0.2 * len(english.pages)
+
+
+def search_results(browser_context, url: str) -> list[str]:
+    """The addresses of the pages that the site's search page lists for its query."""
+    page = browser_context.new_page()
+    page.goto(url, wait_until="load")
+    page.wait_for_function(
+        "document.querySelector('#search-results p.search-summary')?.textContent", timeout=30_000
+    )
+    found = page.evaluate(
+        "() => [...document.querySelectorAll('#search-results ul.search li a')].map((a) => a.href)"
+    )
+    page.close()
+    return found
+
+
+def test_search_works_within_each_language(site_url, pt_site, browser_context):
+    """A Portuguese word finds Portuguese pages in the Portuguese edition and nothing in the English one."""
+    portuguese = search_results(browser_context, site_url + f"{PREFIX}/search.html?q=autovalores")
+    assert len(portuguese) >= 5 and all(f"/{PREFIX}/" in url for url in portuguese), portuguese[:5]
+    assert search_results(browser_context, site_url + "search.html?q=autovalores") == []
+    english = search_results(browser_context, site_url + "search.html?q=eigenvalues")
+    assert len(english) >= 5 and not any(f"/{PREFIX}/" in url for url in english)
