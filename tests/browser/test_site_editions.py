@@ -230,3 +230,23 @@ def test_search_works_within_each_language(site_url, pt_site, browser_context):
     assert search_results(browser_context, site_url + "search.html?q=autovalores") == []
     english = search_results(browser_context, site_url + "search.html?q=eigenvalues")
     assert len(english) >= 5 and not any(f"/{PREFIX}/" in url for url in english)
+
+
+def test_the_portuguese_download_has_the_same_code_and_translated_prose(site, pt_site):
+    """Each edition's zip holds its notebooks: code cells identical in both, prose in the edition's language."""
+    import json
+    import zipfile
+
+    def notebooks(root: Path) -> dict[str, dict]:
+        with zipfile.ZipFile(root / "bicycle-book-notebooks.zip") as archive:
+            return {n: json.loads(archive.read(n)) for n in archive.namelist() if n.endswith(".ipynb")}
+
+    english, portuguese = notebooks(site), notebooks(pt_site)
+    assert english.keys() == portuguese.keys() and len(english) >= 15
+    for name in english:
+        cells = [(c["cell_type"], "".join(c["source"])) for c in english[name]["cells"]]
+        translated = [(c["cell_type"], "".join(c["source"])) for c in portuguese[name]["cells"]]
+        assert [kind for kind, _ in cells] == [kind for kind, _ in translated], name
+        assert [s for k, s in cells if k == "code"] == [s for k, s in translated if k == "code"], name
+        prose = [s for k, s in translated if k == "markdown" and len(s.split()) >= MIN_WORDS]
+        assert prose and not english_blocks(prose), (name, english_blocks(prose)[:2])
