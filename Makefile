@@ -45,7 +45,8 @@ help:
 	@echo "make pdf    the whole book as one PDF through LaTeX (_build/latex/book.pdf, and book.pdf"
 	@echo "            on the site); it needs TeX: sudo apt-get install \$$(make -s tex-packages)"
 	@echo "make clean  remove _build (keeps .venv)"
-	@echo "make student  the student edition (no solutions) into _build/student/_build/html"
+	@echo "make student  the student edition (no solutions) into _build/student/_build/html, and"
+	@echo "              the Portuguese one into _build/pt_BR/student/_build/html (after make book)"
 	@echo "make mathjax  install the site's own copy of MathJax (done by make book)"
 	@echo "make assignments  the graded problem sets (otter-grader) into _build/assignments/<set>/:"
 	@echo "            student/ (hand out) and autograder/ (keep); offline, no Docker"
@@ -141,6 +142,7 @@ clean:
 # without solutions into _build/student/_build/html, and searched for leaked solutions.
 student: $(STAMP) $(MATHJAX_STAMP)
 	$(BIN)/python scripts/student_edition.py
+	$(BIN)/python scripts/student_edition.py --src _build/pt_BR/src --out _build/pt_BR/student
 
 # The graded problem sets of assignments/ (otter-grader, book/instructors.md): for each set,
 # _build/assignments/<set>/student/ (hand out: the notebook without solutions, with its public

@@ -262,10 +262,19 @@ def find_leaks(site: Path, frags: set[str]) -> dict[str, list[str]]:
     return {frag: where for frag, where in found.items() if where}
 
 
+def _source_text(data: bytes, suffix: str) -> str:
+    """The text of a page's source: a notebook's cells (not its JSON, whose escaped line breaks would
+    join two lines' words with an ``n``), or the Markdown itself."""
+    if suffix == ".ipynb":
+        return "\n".join(cell.source for cell in nbformat.reads(data.decode("utf-8"), as_version=4).cells)
+    return data.decode("utf-8")
+
+
 def solutions_and_rest(src: Path = ROOT) -> tuple[list[str], str]:
     """Sources of every solution of the book's pages, and the normalised text of all the rest."""
-    versions = [student_version(Path(src) / rel) for rel in toc_documents(src)]
-    rest = normalise("\n".join(data.decode() for data, _ in versions))
+    documents = toc_documents(src)
+    versions = [student_version(Path(src) / rel) for rel in documents]
+    rest = normalise("\n".join(_source_text(data, rel.suffix) for (data, _), rel in zip(versions, documents)))
     return [s for _, removed in versions for s in removed], rest
 
 

@@ -283,11 +283,22 @@ def test_fixture_student_build_has_the_exercises_but_no_solution(fixture_builds)
 
 
 @pytest.mark.slow
-def test_student_edition_of_the_book_leaks_no_solution():
-    """Build the real book's student edition and search it for every solution."""
-    out = Path(os.environ.get("STUDENT_EDITION_OUT", ROOT / "_build" / "student"))
-    assert se.main(["--out", str(out)]) == 0
-    solutions, rest = se.solutions_and_rest(ROOT)
+@pytest.mark.parametrize("edition", ["en", "pt_BR"])
+def test_student_edition_of_the_book_leaks_no_solution(edition):
+    """Build the real book's student edition, in each language, and search it for every solution.
+
+    The Portuguese one is built from the Portuguese edition's sources of ``make book``
+    (``_build/pt_BR/src``), reusing its executions.
+    """
+    from tests.browser.conftest import skip_or_fail
+
+    src = ROOT if edition == "en" else ROOT / "_build" / edition / "src"
+    if not (src / "_build" / ".doctrees").is_dir():
+        skip_or_fail(f"the {edition} edition is not built in {src}: run `make book` first")
+    default = ROOT / "_build" / "student" if edition == "en" else ROOT / "_build" / edition / "student"
+    out = Path(os.environ.get("STUDENT_EDITION_OUT", default)) if edition == "en" else default
+    assert se.main(["--src", str(src), "--out", str(out)]) == 0
+    solutions, rest = se.solutions_and_rest(src)
     frags = se.distinctive_fragments(solutions, rest)
     assert frags or not solutions, "the solutions have distinctive lines to search for"
     assert se.find_leaks(out / "_build", frags) == {}
@@ -296,7 +307,7 @@ def test_student_edition_of_the_book_leaks_no_solution():
     html_text = "\n".join(se.site_text(page) for page in html_dir.rglob("*.html"))
     unseen = []
     for notebook in toc_notebooks():
-        for cell in nbformat.read(ROOT / f"{notebook}.ipynb", as_version=4).cells:
+        for cell in nbformat.read(src / f"{notebook}.ipynb", as_version=4).cells:
             if cell.cell_type == "markdown" and exercise_labels(cell.source):
                 pieces = [f for f in se.fragments(cell.source) if len(f) >= 16]
                 if not any(f in html_text for f in pieces):
