@@ -250,3 +250,30 @@ def test_the_portuguese_download_has_the_same_code_and_translated_prose(site, pt
         assert [s for k, s in cells if k == "code"] == [s for k, s in translated if k == "code"], name
         prose = [s for k, s in translated if k == "markdown" and len(s.split()) >= MIN_WORDS]
         assert prose and not english_blocks(prose), (name, english_blocks(prose)[:2])
+
+
+#: Markdown emphasis left as asterisks in rendered text (MyST does not parse a role's text: a
+#: translation once wrote {term}`*weave* <weave>`, which showed "*weave*").
+_LITERAL_EMPHASIS = re.compile(r"(?<![\w*\\])\*[^\s*][^*]{0,60}\*(?![\w*])")
+
+
+def literal_emphasis(blocks: list[str]) -> list[str]:
+    """The pieces of ``blocks`` that are Markdown emphasis shown as asterisks."""
+    return [hit for text in blocks for hit in _LITERAL_EMPHASIS.findall(text)]
+
+
+def test_the_emphasis_detector_sees_asterisks_left_in_a_page():
+    """Positive control: a planted term link with asterisks is seen; multiplication is not."""
+    page = BeautifulSoup(
+        "<article><p>O modo <a><span>*weave*</span></a> oscila; 2 * 3 = 6.</p></article>", "html.parser"
+    )
+    assert literal_emphasis(main_text_blocks(page)) == ["*weave*"]
+
+
+def test_no_page_of_either_edition_shows_markdown_emphasis_as_asterisks(site, pt_site):
+    shown = {}
+    for root in (site, pt_site):
+        for rel in sorted(book_pages(root)):
+            if found := literal_emphasis(main_text_blocks(soup(root / rel))):
+                shown[str((root / rel).relative_to(site))] = found[:5]
+    assert not shown, shown
