@@ -172,6 +172,8 @@ _PROTECTED = re.compile(
     r"|\{\w+\}"  # the placeholders of the library's messages ({v} m/s)
     r"|</?\w+>"  # HTML tags in the library's messages (I<sub>Ryy</sub>)
 )
+#: Markdown emphasis in a role's text ({term}`*weave* <weave>`): MyST shows it as asterisks.
+_EMPHASIS_IN_ROLE = re.compile(r"\{(?!eval\})[\w:-]+\}`[^`]*\*[^`]*`")
 _NUMBER = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?![\w])")
 
 
@@ -386,6 +388,10 @@ def problems(language: str, only: str = "") -> list[str]:
                 found.append(f"{head}: not translated")
             elif "fuzzy" in e.flags:
                 found.append(f"{head}: outdated (fuzzy: the English changed since it was translated)")
+            elif _EMPHASIS_IN_ROLE.search(e.msgstr) and not _EMPHASIS_IN_ROLE.search(e.msgid):
+                found.append(
+                    f"{head}: emphasis inside a role's text is shown as asterisks (MyST does not parse it)"
+                )
             elif form(e.msgstr) != form(e.msgid):
                 lost, added = form(e.msgid) - form(e.msgstr), form(e.msgstr) - form(e.msgid)
                 found.append(

@@ -148,3 +148,19 @@ def test_a_changed_english_paragraph_makes_its_translation_outdated(tmp_path, mo
     assert (out / "page.md").read_text(encoding="utf-8") == page.read_text(encoding="utf-8").replace(
         "# Speed", "# Velocidade"
     )
+
+
+def test_emphasis_inside_a_role_is_refused(tmp_path, monkeypatch):
+    """MyST does not parse a role's text: {term}`*weave* <weave>` would show its asterisks."""
+    page = _one_page_book(tmp_path, monkeypatch, "The {term}`weave` grows.\n")
+    translation.update(LANGUAGE)
+    path = translation.catalogue_path(LANGUAGE, page)
+    po = polib.pofile(str(path), wrapwidth=0)
+    po[0].msgstr = "O {term}`*weave* <weave>` cresce."
+    po.save(str(path))
+    assert [p.split(": ", 2)[2] for p in translation.problems(LANGUAGE)] == [
+        "emphasis inside a role's text is shown as asterisks (MyST does not parse it)"
+    ]
+    po[0].msgstr = "O *{term}`weave <weave>`* cresce."
+    po.save(str(path))
+    assert translation.problems(LANGUAGE) == []
