@@ -80,24 +80,16 @@ def test_no_english_word_is_left_in_a_portuguese_figure_of_the_library():
         assert not left, left
 
 
-def test_a_word_without_translation_shows_its_english_and_the_checker_finds_it(tmp_path):
+def test_a_word_without_translation_shows_its_english_and_the_checker_finds_it(tmp_path, monkeypatch):
     """Positive control: a new marked word is in the English figure and is flagged by the catalogue check."""
-    import importlib.util
-    import sys
-    from pathlib import Path
+    from tests.conftest import script
 
-    root = Path(__file__).resolve().parents[1]
-    spec = importlib.util.spec_from_file_location(
-        "book_script_translation_i18n", root / "scripts" / "translation.py"
-    )
-    translation = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = translation
-    spec.loader.exec_module(translation)
+    translation = script("translation")
     assert i18n.translate("a word nobody translated", "pt_BR") == "a word nobody translated"
     package = tmp_path / "bikelib"
     package.mkdir()
     (package / "fig.py").write_text(
         'ax.set_title(_("a word nobody translated", language))\n', encoding="utf-8"
     )
-    translation.ROOT = tmp_path
+    monkeypatch.setattr(translation, "ROOT", tmp_path)
     assert [m.msgid for m in translation.library_messages(package)] == ["a word nobody translated"]

@@ -9,26 +9,13 @@ target or a typed number. Each detector is proved on a planted defect.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import nbformat
 import polib
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.conftest import script
 
-
-def _script(name: str):
-    spec = importlib.util.spec_from_file_location(f"book_script_{name}", ROOT / "scripts" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-translation = _script("translation")
+translation = script("translation")
 LANGUAGE = "pt_BR"
 
 
