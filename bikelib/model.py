@@ -58,6 +58,7 @@ __all__ = [
     "polynomial_of_matrices",
     "eigenvalues_in_chunks",
     "in_chunks",
+    "each_chunk",
     "chunks",
     "CHUNK",
     "MIN_RELATIVE_DET",
@@ -748,13 +749,41 @@ def in_chunks(
     if size <= CHUNK:
         return solve(state_matrices(p, v)[0])
     out: np.ndarray = np.empty((size,) + tail, dtype=dtype)
-    for part, index in chunks(shape):
+
+    def compute(part: slice, index: tuple[np.ndarray, ...]) -> None:
         bicycles = p.part(index, shape) if isinstance(p, ParameterBatch) else p
+        out[part] = solve(state_matrices(bicycles, np.broadcast_to(v, shape)[index])[0])
+
+    each_chunk(shape, compute)
+    return out.reshape(shape + tail)
+
+
+def each_chunk(shape: tuple[int, ...], compute: Callable[[slice, tuple[np.ndarray, ...]], None]) -> None:
+    """Call ``compute(part, index)`` for each of the :func:`chunks` of a batch of ``shape``.
+
+    A :class:`~bikelib.errors.ModelRangeError` raised for a chunk is raised again about the
+    whole batch: it names the bicycle's index in ``shape``, not in the chunk
+    (:func:`bikelib.validation.in_whole_batch`).
+
+    Parameters
+    ----------
+    shape
+        The batch's shape.
+    compute
+        Computes one chunk (writes its results where the caller keeps them).
+
+    Examples
+    --------
+    >>> seen = []
+    >>> each_chunk((2, 3), lambda part, index: seen.append((part.start, part.stop)))
+    >>> seen
+    [(0, 6)]
+    """
+    for part, index in chunks(shape):
         try:
-            out[part] = solve(state_matrices(bicycles, np.broadcast_to(v, shape)[index])[0])
+            compute(part, index)
         except ModelRangeError as error:
             raise in_whole_batch(error, part.start, shape) from None
-    return out.reshape(shape + tail)
 
 
 def chunks(shape: tuple[int, ...]) -> Iterator[tuple[slice, tuple[np.ndarray, ...]]]:

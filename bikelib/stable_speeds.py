@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import model
-from .errors import ArgumentError, ArgumentTypeError, ModelRangeError
+from .errors import ArgumentError, ArgumentTypeError
 from .model import characteristic_polynomial, in_chunks, polynomial_of_matrices
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch
 from .validation import (
@@ -32,7 +32,6 @@ from .validation import (
     as_real_scalar,
     as_speeds,
     check_model_range,
-    in_whole_batch,
     short_repr,
 )
 
@@ -441,11 +440,11 @@ def _range_batch(pb: Bicycle, name: str) -> tuple[np.ndarray, np.ndarray]:
     shape = pb.shape
     size = math.prod(shape)
     v_weave, v_capsize = np.empty(size), np.empty(size)
-    for part, index in model.chunks(shape):
-        try:
-            v_weave[part], v_capsize[part] = _range_chunk(pb.part(index, shape), name)
-        except ModelRangeError as error:
-            raise in_whole_batch(error, part.start, shape) from None
+
+    def compute(part: slice, index: tuple[np.ndarray, ...]) -> None:
+        v_weave[part], v_capsize[part] = _range_chunk(pb.part(index, shape), name)
+
+    model.each_chunk(shape, compute)
     return v_weave.reshape(shape), v_capsize.reshape(shape)
 
 
