@@ -90,7 +90,7 @@ def steer_uncontrollable() -> float:
     rtol=1e-5,
     unit="m/s",
     hint="a rate sensor cannot see a motion whose eigenvalue is zero; "
-    "where does an eigenvalue of this bicycle pass through zero?",
+    "find the speed at which an eigenvalue of this bicycle passes through zero",
 )
 def gyro_blind() -> float:
     """Highest speed below 10 m/s where a roll-rate gyro alone fails, rider of 120 kg.

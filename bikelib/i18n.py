@@ -19,7 +19,16 @@ from pathlib import Path
 from .errors import ArgumentError, ArgumentTypeError
 from .validation import short_repr
 
-__all__ = ["LANGUAGES", "LANGUAGE_ENV", "language", "catalogue_path", "translations", "translate", "N_"]
+__all__ = [
+    "LANGUAGES",
+    "LANGUAGE_ENV",
+    "language",
+    "set_language",
+    "catalogue_path",
+    "translations",
+    "translate",
+    "N_",
+]
 
 #: The languages of the library's words, English (the source) and Brazilian Portuguese.
 LANGUAGES = ("en", "pt_BR")
@@ -64,6 +73,32 @@ def language(value: str | None = None) -> str:
     if value not in LANGUAGES:
         raise ArgumentError(f"{name} = {short_repr(value)}: must be one of 'en', 'pt_BR'")
     return value
+
+
+def set_language(value: str) -> None:
+    """Make ``value`` the language of the library's words from now on, in this process and the
+    processes it starts: it sets ``$BIKELIB_LANGUAGE``. The Portuguese edition's notebooks call it
+    in their first cell, so that they speak Portuguese in JupyterLab as on the site.
+
+    Parameters
+    ----------
+    value
+        One of :data:`LANGUAGES`.
+
+    Raises
+    ------
+    bikelib.errors.ArgumentError
+        For a language the library does not have; the language in effect does not change.
+
+    Examples
+    --------
+    >>> before = language()
+    >>> set_language("pt_BR")
+    >>> language(), translate("speed v [m/s]")
+    ('pt_BR', 'velocidade v [m/s]')
+    >>> set_language(before)
+    """
+    os.environ[LANGUAGE_ENV] = language(value)
 
 
 def catalogue_path(language_: str) -> Path:

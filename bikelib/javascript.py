@@ -492,7 +492,7 @@ def physical_rules_data() -> dict[str, object]:
     from .validation import MAX_BATCH, MAX_SPEED
 
     def meta(name: str) -> list[str]:
-        return [BenchmarkParameters.unit(name), BenchmarkParameters.description(name)]
+        return [BenchmarkParameters.unit(name), BenchmarkParameters.description(name, "en")]
 
     return {
         "names": dict(PHYSICAL_RULES),

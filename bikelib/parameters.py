@@ -20,6 +20,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ArgumentError, ArgumentTypeError, NotPhysicalError
+from .i18n import N_
+from .i18n import translate as _
 from .validation import as_real_array, check_batch_size, short_repr
 
 __all__ = [
@@ -200,32 +202,32 @@ class BenchmarkParameters:
     bikelib.errors.NotPhysicalError: mR = -2.0 [kg]: rear wheel mass must be positive or zero (zero: a massless wheel)
     """
 
-    w: float = _param("m", "w", "wheelbase")
-    c: float = _param("m", "c", "trail")
-    lam: float = _param("rad", r"\lambda", "steer axis tilt (from the vertical)")
-    g: float = _param("m/s^2", "g", "gravitational acceleration")
-    rR: float = _param("m", "r_R", "rear wheel radius")
-    mR: float = _param("kg", "m_R", "rear wheel mass")
-    IRxx: float = _param("kg m^2", "I_{Rxx}", "rear wheel moment of inertia about a diameter")
-    IRyy: float = _param("kg m^2", "I_{Ryy}", "rear wheel moment of inertia about the axle")
-    xB: float = _param("m", "x_B", "rear frame centre of mass, forward of the rear contact")
-    zB: float = _param("m", "z_B", "rear frame centre of mass, height (negative up)")
-    mB: float = _param("kg", "m_B", "rear frame (with rider) mass")
-    IBxx: float = _param("kg m^2", "I_{Bxx}", "rear frame moment of inertia about x")
-    IByy: float = _param("kg m^2", "I_{Byy}", "rear frame moment of inertia about y")
-    IBzz: float = _param("kg m^2", "I_{Bzz}", "rear frame moment of inertia about z")
-    IBxz: float = _param("kg m^2", "I_{Bxz}", "rear frame product of inertia xz")
-    xH: float = _param("m", "x_H", "front frame centre of mass, forward of the rear contact")
-    zH: float = _param("m", "z_H", "front frame centre of mass, height (negative up)")
-    mH: float = _param("kg", "m_H", "front frame (handlebar and fork) mass")
-    IHxx: float = _param("kg m^2", "I_{Hxx}", "front frame moment of inertia about x")
-    IHyy: float = _param("kg m^2", "I_{Hyy}", "front frame moment of inertia about y")
-    IHzz: float = _param("kg m^2", "I_{Hzz}", "front frame moment of inertia about z")
-    IHxz: float = _param("kg m^2", "I_{Hxz}", "front frame product of inertia xz")
-    rF: float = _param("m", "r_F", "front wheel radius")
-    mF: float = _param("kg", "m_F", "front wheel mass")
-    IFxx: float = _param("kg m^2", "I_{Fxx}", "front wheel moment of inertia about a diameter")
-    IFyy: float = _param("kg m^2", "I_{Fyy}", "front wheel moment of inertia about the axle")
+    w: float = _param("m", "w", N_("wheelbase"))
+    c: float = _param("m", "c", N_("trail"))
+    lam: float = _param("rad", r"\lambda", N_("steer axis tilt (from the vertical)"))
+    g: float = _param("m/s^2", "g", N_("gravitational acceleration"))
+    rR: float = _param("m", "r_R", N_("rear wheel radius"))
+    mR: float = _param("kg", "m_R", N_("rear wheel mass"))
+    IRxx: float = _param("kg m^2", "I_{Rxx}", N_("rear wheel moment of inertia about a diameter"))
+    IRyy: float = _param("kg m^2", "I_{Ryy}", N_("rear wheel moment of inertia about the axle"))
+    xB: float = _param("m", "x_B", N_("rear frame centre of mass, forward of the rear contact"))
+    zB: float = _param("m", "z_B", N_("rear frame centre of mass, height (negative up)"))
+    mB: float = _param("kg", "m_B", N_("rear frame (with rider) mass"))
+    IBxx: float = _param("kg m^2", "I_{Bxx}", N_("rear frame moment of inertia about x"))
+    IByy: float = _param("kg m^2", "I_{Byy}", N_("rear frame moment of inertia about y"))
+    IBzz: float = _param("kg m^2", "I_{Bzz}", N_("rear frame moment of inertia about z"))
+    IBxz: float = _param("kg m^2", "I_{Bxz}", N_("rear frame product of inertia xz"))
+    xH: float = _param("m", "x_H", N_("front frame centre of mass, forward of the rear contact"))
+    zH: float = _param("m", "z_H", N_("front frame centre of mass, height (negative up)"))
+    mH: float = _param("kg", "m_H", N_("front frame (handlebar and fork) mass"))
+    IHxx: float = _param("kg m^2", "I_{Hxx}", N_("front frame moment of inertia about x"))
+    IHyy: float = _param("kg m^2", "I_{Hyy}", N_("front frame moment of inertia about y"))
+    IHzz: float = _param("kg m^2", "I_{Hzz}", N_("front frame moment of inertia about z"))
+    IHxz: float = _param("kg m^2", "I_{Hxz}", N_("front frame product of inertia xz"))
+    rF: float = _param("m", "r_F", N_("front wheel radius"))
+    mF: float = _param("kg", "m_F", N_("front wheel mass"))
+    IFxx: float = _param("kg m^2", "I_{Fxx}", N_("front wheel moment of inertia about a diameter"))
+    IFyy: float = _param("kg m^2", "I_{Fyy}", N_("front wheel moment of inertia about the axle"))
     triangle_tolerance: float = dataclasses.field(default=0.0, kw_only=True, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -369,13 +371,15 @@ class BenchmarkParameters:
         return cls._meta(name)["symbol"]
 
     @classmethod
-    def description(cls, name: str) -> str:
-        """Plain-language description of a parameter.
+    def description(cls, name: str, language: str | None = None) -> str:
+        """Plain-language description of a parameter, in the reader's language.
 
         Parameters
         ----------
         name
             A parameter name, one of :data:`PARAMETER_NAMES`.
+        language
+            One of :data:`bikelib.i18n.LANGUAGES`, or ``None`` for :func:`bikelib.i18n.language`.
 
         Returns
         -------
@@ -389,14 +393,14 @@ class BenchmarkParameters:
 
         Examples
         --------
-        >>> BenchmarkParameters.description("c")
-        'trail'
+        >>> BenchmarkParameters.description("c", "en"), BenchmarkParameters.description("c", "pt_BR")
+        ('trail', 'trilha')
         >>> BenchmarkParameters.description("v")  # doctest: +ELLIPSIS
         Traceback (most recent call last):
         ...
         bikelib.errors.ArgumentError: name = 'v': not a benchmark parameter; expected one of w, c, lam, g, rR, ...
         """
-        return cls._meta(name)["description"]
+        return _(cls._meta(name)["description"], language)
 
     # -- conversion -------------------------------------------------------------
     @classmethod
@@ -536,10 +540,9 @@ class BenchmarkParameters:
             f"<td>{self.description(name)}</td></tr>"
             for name in PARAMETER_NAMES
         )
+        head = "".join(f"<th>{_(word)}</th>" for word in (N_("name"), N_("symbol"), N_("value"), N_("unit")))
         return (
-            "<table><thead><tr><th>name</th><th>symbol</th><th>value</th>"
-            f"<th>unit</th><th>description</th></tr></thead><tbody>{rows}"
-            "</tbody></table>"
+            f"<table><thead><tr>{head}<th>{_('description')}</th></tr></thead><tbody>{rows}</tbody></table>"
         )
 
 

@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 
 from . import model
 from .errors import ArgumentError, ArgumentTypeError
+from .i18n import translate as _
 from .model import characteristic_polynomial, in_chunks, polynomial_of_matrices
 from .parameters import BenchmarkParameters, Bicycle, ParameterBatch
 from .validation import (
@@ -67,7 +68,8 @@ class StableSpeedRange(NamedTuple):
     StableSpeedRange(v_weave=2.0, v_capsize=inf)
 
     Printed, it reads as part of a sentence (four decimals; a format spec
-    such as ``f"{r:.2f}"`` sets the numbers' own):
+    such as ``f"{r:.2f}"`` sets the numbers' own), in the library's language
+    (:func:`bikelib.i18n.language`):
 
     >>> print(f"self-stable {r}")
     self-stable from 4.2924 to 6.0243 m/s
@@ -82,16 +84,17 @@ class StableSpeedRange(NamedTuple):
 
     def __format__(self, spec: str) -> str:
         number = spec or ".4f"
+        low, high = format(self.v_weave, number), format(self.v_capsize, number)
         if math.isinf(self.v_capsize):
-            return f"above {self.v_weave:{number}} m/s"
-        return f"from {self.v_weave:{number}} to {self.v_capsize:{number}} m/s"
+            return _("above {low} m/s").format(low=low)
+        return _("from {low} to {high} m/s").format(low=low, high=high)
 
     def __str__(self) -> str:
         return format(self)
 
     def _repr_pretty_(self, printer: Any, cycle: bool) -> None:
         """How IPython shows the range as a cell's last value: as :meth:`__str__` reads."""
-        printer.text(f"self-stable {self}")
+        printer.text(_("self-stable {range}").format(range=self))
 
 
 def hurwitz_polynomials(p: Bicycle) -> np.ndarray:
@@ -174,7 +177,7 @@ def normalised_polynomial(a: np.ndarray) -> np.ndarray:
 
 def _normalised(a: np.ndarray) -> np.ndarray:
     """:func:`normalised_polynomial` of coefficients already checked (the batch's hot path)."""
-    _, exponent = np.frexp(np.max(np.abs(a), axis=(-2, -1), keepdims=True))
+    _mantissa, exponent = np.frexp(np.max(np.abs(a), axis=(-2, -1), keepdims=True))
     return np.ldexp(a, -exponent)
 
 
@@ -247,7 +250,7 @@ def _quadratic_roots(c: np.ndarray) -> np.ndarray:
         q = -0.5 * (c1 + np.where(c1 >= 0, root, -root))
         u = np.stack([np.where(c2 != 0, q / c2, np.nan), c0 / q], axis=-1)
         u = np.where(np.isfinite(u) & (u > 0), u, np.nan)
-        for _ in range(2):
+        for _step in range(2):
             slope = c1[..., None] + 2 * c2[..., None] * u
             step = (c0[..., None] + (c1[..., None] + c2[..., None] * u) * u) / slope
             u = np.where(np.isfinite(step) & (slope != 0), u - step, u)

@@ -106,9 +106,9 @@ def test_no_module_imports_a_private_name_of_another():
 
 
 def test_the_import_walk_sees_relative_and_lazy_imports():
-    assert imported_modules("stable_speeds") == {"errors", "model", "parameters", "validation"}
+    assert imported_modules("stable_speeds") == {"errors", "i18n", "model", "parameters", "validation"}
     assert "plotting" in imported_modules("javascript")  # imported inside a function
-    assert imported_modules("exercises") == {"errors"}  # feedback from encoded answers: no model needed
+    assert imported_modules("exercises") == {"errors", "i18n"}  # feedback from encoded answers: no model
 
 
 def test_lint_ignores_the_copies_that_ordinary_work_leaves(tmp_path):

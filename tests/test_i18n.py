@@ -5,6 +5,9 @@ Portuguese figures; a plotting function's ``language`` overrides it. Every word 
 marks with ``_`` must be in its catalogue (tests/test_translation.py checks it with the prose).
 """
 
+import re
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -93,3 +96,59 @@ def test_a_word_without_translation_shows_its_english_and_the_checker_finds_it(t
     )
     monkeypatch.setattr(translation, "ROOT", tmp_path)
     assert [m.msgid for m in translation.library_messages(package)] == ["a word nobody translated"]
+
+
+def underscore_assignments(source: str) -> list[int]:
+    """The lines where ``source`` binds the name ``_`` (an assignment, a loop, a ``with`` or an
+    unpacking): in a module that imports ``translate as _``, each would shadow the translator."""
+    import ast
+
+    return sorted(
+        node.lineno
+        for node in ast.walk(ast.parse(source))
+        if isinstance(node, ast.Name) and node.id == "_" and isinstance(node.ctx, ast.Store)
+    )
+
+
+def test_no_module_that_translates_binds_the_underscore():
+    """``_`` is the translator in every module that imports it so (``fig, _ = ...`` would break the
+    words after it); the detector sees a planted unpacking and a loop."""
+    assert underscore_assignments("fig, _ = plt.subplots()\nfor _ in range(2):\n    pass\n") == [1, 2]
+    package = Path(bikelib.__file__).parent
+    users = []
+    for path in sorted(package.rglob("*.py")):
+        source = path.read_text(encoding="utf-8")
+        if "translate as _" in source:
+            users.append(path.relative_to(package).as_posix())
+            assert underscore_assignments(source) == [], path
+    assert {"exercises/__init__.py", "stable_speeds.py"} <= set(users) and len(users) >= 4, users
+
+
+def test_exercise_feedback_and_printed_ranges_speak_the_library_language(monkeypatch):
+    """The checker's feedback, its hint and a printed stable range, in Portuguese when asked; their
+    numbers are the English ones."""
+    import bikelib.exercises
+
+    p = bikelib.benchmark()
+    r = bikelib.stable_speed_range(p)
+    monkeypatch.delenv(i18n.LANGUAGE_ENV, raising=False)
+    right_en = str(bikelib.exercises.check("ex-normal-trail", p.c * np.cos(p.lam)))
+    wrong_en = str(bikelib.exercises.check("ex-normal-trail", 0.0))
+    range_en = f"{r}"
+    monkeypatch.setenv(i18n.LANGUAGE_ENV, "pt_BR")
+    right_pt = str(bikelib.exercises.check("ex-normal-trail", p.c * np.cos(p.lam)))
+    wrong_pt = str(bikelib.exercises.check("ex-normal-trail", 0.0))
+    assert right_en.startswith("Correct: ex-normal-trail = ") and right_pt.startswith(
+        "Correto: ex-normal-trail = "
+    )
+    assert wrong_en.startswith("Not yet: ") and wrong_pt.startswith("Ainda não: ") and "Dica: " in wrong_pt
+    hint_en, hint_pt = wrong_en.split("Hint: ")[1], wrong_pt.split("Dica: ")[1]
+    assert hint_pt != hint_en
+    assert f"{r}" != range_en
+    assert f"{bikelib.StableSpeedRange(2.0, float('inf')):.1f}" == "acima de 2.0 m/s"
+    for en, pt in (
+        (right_en, right_pt),
+        (wrong_en.split("Hint")[0], wrong_pt.split("Dica")[0]),
+        (range_en, f"{r}"),
+    ):
+        assert re.findall(r"\d+(?:\.\d+)?", en) == re.findall(r"\d+(?:\.\d+)?", pt)

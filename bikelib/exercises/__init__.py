@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ArgumentTypeError
+from ..i18n import translate as _
 
 __all__ = ["check", "Feedback", "labels", "encode_answer", "check_answer_rules", "ANSWERS_FILE"]
 
@@ -264,7 +265,7 @@ def _fmt(value: np.ndarray, unit: str) -> str:
     """A student's answer as text, e.g. ``"4.29 m/s"`` (never the expected one), shortened."""
     text = np.array2string(value, precision=6, threshold=8) if value.ndim else f"{value.item():.6g}"
     text = text if len(text) <= _SHOWN else text[: _SHOWN - 3] + "..."
-    return f"{text} {unit}".strip()
+    return f"{text} {_(unit) if unit else ''}".strip()  # a unit that is a word ("parameters") is translated
 
 
 def _shown(value: object) -> str:
@@ -363,10 +364,11 @@ def check(label: str, value: ArrayLike, *, table: Mapping[str, Any] | None = Non
         raise ArgumentError(f"value has shape {given.shape}: the answer to {label} has shape {shape}")
     ok = _matches(label, given, entry["numbers"])
     shown = _fmt(given, entry["unit"])
+    words = {"label": label, "shown": shown, "tolerance": entry["tolerance"]}
     if ok:
-        message = f"Correct: {label} = {shown} is right (within {entry['tolerance']})."
+        message = _("Correct: {label} = {shown} is right (within {tolerance}).").format(**words)
     else:
-        message = (
-            f"Not yet: {shown} for {label} is off by more than {entry['tolerance']}. Hint: {entry['hint']}."
+        message = _("Not yet: {shown} for {label} is off by more than {tolerance}. Hint: {hint}.").format(
+            **words, hint=_(entry["hint"])
         )
     return Feedback(label, ok, message)

@@ -37,7 +37,15 @@ from sphinx.config import Config
 from sphinx.errors import ConfigError
 
 #: What the notebooks' results depend on besides their own source.
-LIBRARY_SOURCES = ("bikelib/**/*.py", "requirements.txt", "pyproject.toml")
+#: what the notebooks' outputs depend on: the code, its data (the exercises' answers) and catalogues (the words
+#: of the Portuguese edition's figures and feedback), and the pinned requirements
+LIBRARY_SOURCES = (
+    "bikelib/**/*.py",
+    "bikelib/**/*.json",
+    "bikelib/**/*.po",
+    "requirements.txt",
+    "pyproject.toml",
+)
 
 
 def check_mathjax(app: Sphinx, config: Config) -> None:
