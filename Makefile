@@ -30,7 +30,7 @@ shutil.copy(licence.locate(), dest / "LICENSE")
 endef
 export MATHJAX_COPY
 
-.PHONY: book book-pt translations test check lint bench bench-largest clean help mathjax student pdf tex-packages assignments grade key
+.PHONY: book book-pt translations test check lint bench bench-largest clean help mathjax student pdf tex-packages assignments grade key screenshots
 
 help:
 	@echo "make book   build the HTML site into _build/html (warnings are errors), English and,"
@@ -44,12 +44,14 @@ help:
 	@echo "make bench-largest  time and peak memory of the largest batch each function accepts"
 	@echo "make pdf    the whole book as one PDF through LaTeX (_build/latex/book.pdf, and book.pdf"
 	@echo "            on the site); it needs TeX: sudo apt-get install \$$(make -s tex-packages)"
+	@echo "make screenshots  whole pages of both editions at 1280 and 390 px (after make book)"
 	@echo "make clean  remove _build (keeps .venv)"
 	@echo "make student  the student edition (no solutions) into _build/student/_build/html, and"
 	@echo "              the Portuguese one into _build/pt_BR/student/_build/html (after make book)"
 	@echo "make mathjax  install the site's own copy of MathJax (done by make book)"
 	@echo "make assignments  the graded problem sets (otter-grader) into _build/assignments/<set>/:"
-	@echo "            student/ (hand out) and autograder/ (keep); offline, no Docker"
+	@echo "            student/ (hand out) and autograder/ (keep), and the Portuguese sets into"
+	@echo "            _build/assignments/pt_BR/<set>/; offline, no Docker"
 	@echo "make grade SET=<set> SUBMISSIONS=<folder>  grade a class into _build/grades/<set>.csv"
 	@echo "make key SET=<set> STUDENT=<id>  one student's bicycle and answers (instructors only)"
 
@@ -115,6 +117,11 @@ ONE_THREAD := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 unexport PYTHONDONTWRITEBYTECODE
 test: lint $(MATHJAX_STAMP)
 	$(ONE_THREAD) $(BIN)/python -m pytest -rs -n $(JOBS) --dist loadscope
+
+# Whole pages of both editions at 1280 and 390 px, to look at: _build/screenshots/<width>/*.jpg
+# (after make book; make test takes each chapter's first screen only).
+screenshots: $(STAMP)
+	BIKELIB_FULL_SCREENSHOTS=1 $(BIN)/python -m pytest -q tests/browser/test_site_browser.py -k screenshot
 
 # The everyday loop: no notebook is executed, no book is built, no browser.
 check: lint

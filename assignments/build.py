@@ -47,11 +47,31 @@ _MARKERS = re.compile(r"^\s*#\s*(BEGIN|END) SOLUTION( NO PROMPT)?\s*$")
 _SOLUTION_LINE = re.compile(r"\s*#\s*SOLUTION\s*$")
 
 
-def master(name: str) -> Path:
-    """The master notebook of the set ``name`` (one of :data:`SETS`)."""
+#: The languages of the sets: English, and Brazilian Portuguese translated from the catalogues of
+#: ``locales/pt_BR/LC_MESSAGES/assignments/`` (``scripts/translation.py``), into ``out/pt_BR/``.
+LANGUAGES = ("en", "pt_BR")
+#: Where the translated master notebooks are written before Otter reads them.
+TRANSLATED = HERE.parent / "_build" / "assignments-src"
+
+
+def master(name: str, language: str = "en") -> Path:
+    """The master notebook of the set ``name`` (one of :data:`SETS`) in ``language`` (one of
+    :data:`LANGUAGES`); a translated one is written from the English and its catalogue."""
     if name not in SETS:
         raise ValueError(f"name = {name!r}: must be one of {', '.join(SETS)}")
-    return HERE / name / f"{name}.ipynb"
+    if language not in LANGUAGES:
+        raise ValueError(f"language = {language!r}: must be one of {', '.join(LANGUAGES)}")
+    english = HERE / name / f"{name}.ipynb"
+    if language == "en":
+        return english
+    translation = _module(HERE.parent / "scripts" / "translation.py")
+    (written,) = translation.apply(language, TRANSLATED / language, [english])
+    return written
+
+
+def set_dir(out: Path, name: str, language: str = "en") -> Path:
+    """Where the set ``name`` in ``language`` is built: ``out/name``, or ``out/<language>/name``."""
+    return Path(out).resolve() / ("" if language == "en" else language) / name
 
 
 def autograder_zip(set_dir: Path) -> Path:
@@ -59,16 +79,16 @@ def autograder_zip(set_dir: Path) -> Path:
     return Path(set_dir) / "autograder" / f"{Path(set_dir).name}-autograder.zip"
 
 
-def assign(name: str, out: Path = DEFAULT_OUT, run_tests: bool = True) -> Path:
-    """Run ``otter assign`` on the set ``name`` into ``out/name``; return that directory.
+def assign(name: str, out: Path = DEFAULT_OUT, run_tests: bool = True, language: str = "en") -> Path:
+    """Run ``otter assign`` on the set ``name`` in ``language`` into :func:`set_dir`; return it.
 
     The autograder zip gets a fixed name (Otter's carries a timestamp). With ``run_tests`` Otter
     grades the solution notebook and raises if it does not get full marks.
     """
     from otter.assign import main as otter_assign
 
-    dest = Path(out).resolve() / name
-    otter_assign(str(master(name)), str(dest), no_pdfs=True, no_run_tests=not run_tests)
+    dest = set_dir(out, name, language)
+    otter_assign(str(master(name, language)), str(dest), no_pdfs=True, no_run_tests=not run_tests)
     (made,) = (dest / "autograder").glob(f"{name}-autograder_*.zip")
     made.replace(autograder_zip(dest))
     return dest
@@ -141,7 +161,7 @@ def _flat(text: str) -> str:
     return re.sub(r"[\s'\"]", "", text)
 
 
-def leaks(set_dir: Path) -> list[str]:
+def leaks(set_dir: Path, language: str = "en") -> list[str]:
     """What the student notebook of ``set_dir`` shows that it must not: solutions, hidden tests.
 
     Also checks that the autograder zip holds every hidden test. Returns messages, empty if
@@ -149,7 +169,7 @@ def leaks(set_dir: Path) -> list[str]:
     """
     set_dir = Path(set_dir)
     name = set_dir.name
-    nb = nbformat.read(master(name), as_version=4)
+    nb = nbformat.read(master(name, language), as_version=4)
     student = (set_dir / "student" / f"{name}.ipynb").read_text(encoding="utf-8")
     text = json.dumps(json.loads(student))  # cells and metadata, one escaping of the sources
     cells = "\n".join(c.source for c in nbformat.reads(student, as_version=4).cells)
@@ -171,33 +191,37 @@ def leaks(set_dir: Path) -> list[str]:
     return problems
 
 
-def site_download() -> Any:
-    """``book/_ext/site_download.py``, the site's download, whose wheel and pins the sets share."""
-    spec = importlib.util.spec_from_file_location(
-        "site_download", HERE.parent / "book" / "_ext" / "site_download.py"
-    )
+def _module(path: Path) -> Any:
+    """The module of the repository's file ``path`` (a script or a book extension, not a package)."""
+    if path.stem in sys.modules:
+        return sys.modules[path.stem]
+    spec = importlib.util.spec_from_file_location(path.stem, path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module
     spec.loader.exec_module(module)
     return module
 
 
-HANDOUT_README = """\
-Problem set {name} of "Bicycle stability and control".
-With Python 3.11 or newer, in this folder:
-
-    python3 -m venv .venv && .venv/bin/pip install -r requirements.txt
-    .venv/bin/jupyter lab {name}.ipynb
-
-(On Windows: .venv\\Scripts\\pip and .venv\\Scripts\\jupyter.) The first command installs
-bikelib (the wheel in this folder), otter-grader (the notebook's checks) and the versions of
-NumPy, SciPy, SymPy, python-control, matplotlib and JupyterLab the book was built with.
-Write your student ID in the notebook's first question, answer the questions, run the last
-cell and hand in the zip file it writes, named <your student ID>.zip, with question 6 on
-paper or as a PDF.
-"""
+def site_download() -> Any:
+    """``book/_ext/site_download.py``, the site's download, whose wheel and pins the sets share."""
+    return _module(HERE.parent / "book" / "_ext" / "site_download.py")
 
 
-def handout(set_dirs: list[Path]) -> None:
+def handout_readme(name: str, language: str = "en") -> str:
+    """The ``README.txt`` of the set ``name`` in ``language``: :data:`HANDOUT`, translated."""
+    text = HANDOUT.read_text(encoding="utf-8")
+    if language != "en":
+        translation = _module(HERE.parent / "scripts" / "translation.py")
+        text = translation.translate_markdown(text, translation.translator(language, HANDOUT))
+    return text.replace("{name}", name)
+
+
+#: What a student reads first, ``README.txt`` beside the notebook (its Portuguese comes from the
+#: catalogue ``locales/pt_BR/LC_MESSAGES/assignments/HANDOUT.po``).
+HANDOUT = HERE / "HANDOUT.md"
+
+
+def handout(set_dirs: list[Path], language: str = "en") -> None:
     """Put bikelib's wheel, ``requirements.txt`` and ``README.txt`` beside each student notebook."""
     download = site_download()
     root = download.package_root()
@@ -211,12 +235,13 @@ def handout(set_dirs: list[Path]) -> None:
             shutil.copy(wheel, student / wheel.name)
             (student / "requirements.txt").write_text(requirements, encoding="utf-8")
             (student / "README.txt").write_text(
-                HANDOUT_README.format(name=Path(set_dir).name), encoding="utf-8"
+                handout_readme(Path(set_dir).name, language), encoding="utf-8"
             )
 
 
-def _build_one(name: str, out: Path, run_tests: bool) -> tuple[str, list[str]]:
-    return name, leaks(assign(name, out, run_tests))
+def _build_one(name: str, out: Path, run_tests: bool, language: str) -> tuple[Path, list[str]]:
+    built = assign(name, out, run_tests, language)
+    return built, leaks(built, language)
 
 
 def worker_pool(n: int) -> concurrent.futures.ProcessPoolExecutor:
@@ -234,18 +259,24 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
     parser.add_argument("--no-run-tests", action="store_true", help="do not grade the solution notebooks")
+    parser.add_argument(
+        "--language", nargs="+", default=list(LANGUAGES), choices=LANGUAGES, help="default: every language"
+    )
     args = parser.parse_args(argv)
     for name in args.sets:
-        master(name)  # an unknown name fails before any work
+        for language in args.language:
+            master(name, language)  # an unknown name fails before any work; the translations are written
     import otter.assign  # noqa: F401  (imported once, before the workers fork)
 
-    with worker_pool(len(args.sets)) as pool:
-        jobs = [pool.submit(_build_one, name, args.out, not args.no_run_tests) for name in args.sets]
+    todo = [(name, language) for language in args.language for name in args.sets]
+    with worker_pool(len(todo)) as pool:
+        jobs = [pool.submit(_build_one, n, args.out, not args.no_run_tests, lang) for n, lang in todo]
         results = [job.result() for job in jobs]
-    handout([Path(args.out) / name for name, _ in results])
+    for language in args.language:
+        handout([built for (built, _), (_, lang) in zip(results, todo) if lang == language], language)
     problems = [p for _, found in results for p in found]
-    for name, _ in results:
-        print(f"{name}: {args.out / name}/student (hand out), {args.out / name}/autograder (keep)")
+    for built, _ in results:
+        print(f"{built.name}: {built}/student (hand out), {built}/autograder (keep)")
     print("\n".join(problems) or "no solution and no hidden test in any student notebook", file=sys.stderr)
     return 1 if problems else 0
 

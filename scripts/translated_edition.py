@@ -1,8 +1,8 @@
 """Build the book in another language, from the English sources and the language's catalogues.
 
-The book's sources are copied to ``_build/<language>/src``, every page's prose replaced
-by its translation (``scripts/translation.py``: the code cells are the English ones,
-unchanged), and built there with the book's command, Sphinx's ``language`` set, so that
+The book's sources are copied to ``_build/<language>/src``, every page's prose and the
+words its code writes replaced by their translations (``scripts/translation.py``: the code
+is the English one), and built there with the book's command, Sphinx's ``language`` set, so that
 the theme's own words (search, contents, next page) are in the language too. The site
 goes into ``_build/html/<prefix>`` beside the English one, with its own search index,
 and ``book/_ext/editions.py`` links every page to the same page in the other edition.
@@ -20,6 +20,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import polib
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the scripts beside this one
@@ -70,13 +71,38 @@ def edition_config(language: str, out: Path) -> Path:
     """``out/_config.yml``: the book's, with its title translated, Sphinx's ``language`` and the
     links to the other editions."""
     conf = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
-    conf["title"] = translation.translator(language, ROOT / "_toc.yml")(conf["title"], translation.TITLE)
+    translate = translation.translator(language, ROOT / "_toc.yml")
+    conf["title"] = translate(conf["title"], translation.TITLE)
+    conf["author"] = translate(conf["author"], translation.AUTHOR)
     config = conf.setdefault("sphinx", {}).setdefault("config", {})
     config["language"] = language
-    config["locale_dirs"] = []  # the prose is translated already; the theme's words come with Sphinx
+    # the prose is translated already: the edition's own catalogue holds only the theme's words
+    # (Sphinx's own words come with Sphinx, which reads its catalogue first)
+    config["locale_dirs"] = [theme_catalogue(language, out).parents[2].name]
+    options = config.setdefault("html_theme_options", {})
+    options["search_bar_text"] = translate(translation.SEARCH_BAR, translation.THEME)
     config["edition_links"] = edition_links(language)
     path = out / "_config.yml"
     path.write_text(yaml.safe_dump(conf, sort_keys=False, allow_unicode=True), encoding="utf-8")
+    return path
+
+
+def theme_catalogue(language: str, out: Path) -> Path:
+    """``out/_locales/<language>/LC_MESSAGES/sphinx.po``: the theme's words (``msgctxt "theme"`` of
+    the ``_toc.yml`` catalogue), where Sphinx reads a theme's translations; Sphinx compiles it."""
+    source = translation.catalogue_path(language, ROOT / "_toc.yml")
+    words = polib.POFile(wrapwidth=0)
+    words.metadata = {"Language": language, "Content-Type": "text/plain; charset=UTF-8"}
+    for entry in polib.pofile(str(source)):
+        if (
+            entry.msgctxt == translation.THEME
+            and entry.msgstr
+            and not entry.obsolete
+            and "fuzzy" not in entry.flags
+        ):
+            words.append(polib.POEntry(msgid=entry.msgid, msgstr=entry.msgstr))
+    path = out / "_locales" / language / "LC_MESSAGES" / "sphinx.po"
+    translation.write_if_changed(path, str(words).encode("utf-8"))
     return path
 
 

@@ -4,11 +4,18 @@ The English sources are the one source. Their prose is cut into *segments*, and 
 segment is one message of the page's catalogue, ``locales/<language>/LC_MESSAGES/<page>.po``:
 
 - a paragraph, a heading, a list, a table, or a directive's title or ``:alt:``;
-- a figure's caption or alt text in a code cell's metadata (``msgctxt`` "caption" or "alt").
+- a figure's caption or alt text in a code cell's metadata (``msgctxt`` "caption" or "alt");
+- the words that a code cell writes for its reader (``msgctxt`` "code", :func:`code_texts`):
+  the string literals it prints, puts on a figure (titles, labels, legends) or in a table, and
+  the messages of its assertions (a problem set's feedback);
+- a problem set's hand-in instructions (``msgctxt`` "instructions").
 
 The segmenter works line by line in the Markdown of MyST. It cuts at blank lines. It leaves
 as they are the labels, the fences of directives and their options, code, display math and
-front matter. Code cells are never translated: both editions run the same code.
+front matter. The code of a cell is the same in both editions (its names, calls, numbers,
+comments and docstrings): only the words it writes are translated, and a test compares the
+two cells' syntax trees with their strings left out. A translated notebook also sets the
+library's language in its first cell (:func:`with_language`), for its figures and feedback.
 
 A translation is *complete* when every segment of the English has a translation, none of
 them fuzzy. It is *faithful in form* when it keeps what must not change: every ``{eval}``,
@@ -23,9 +30,11 @@ in the English. ``tests/test_translation.py`` holds the catalogues to both rules
 from __future__ import annotations
 
 import argparse
+import ast
 import dataclasses
 import re
 import sys
+import warnings
 from collections import Counter
 from collections.abc import Iterator
 from pathlib import Path
@@ -40,8 +49,16 @@ LOCALES = ROOT / "locales"
 #: pages are translated too; the docstrings they show stay in English, as the code does),
 #: and ``_toc.yml``: the parts' captions and the book's title (of ``_config.yml``).
 PAGE_GLOBS = ("notebooks/*.ipynb", "book/*.md", "book/api/*.md", "_toc.yml")
-#: The contexts of the book's structure: its title, a part's caption.
-TITLE, PART = "title", "part"
+#: The graded problem sets (``assignments/build.py --language``): each master notebook, and the
+#: instructions handed out beside it.
+ASSIGNMENT_GLOBS = ("assignments/*/*.ipynb", "assignments/HANDOUT.md")
+#: The contexts of the book's structure: its title, author and a part's caption, and the words of
+#: the site's theme (pydata-sphinx-theme has no Portuguese; its words go into the edition's
+#: ``sphinx.po``, scripts/translated_edition.py).
+TITLE, AUTHOR, PART, THEME = "title", "author", "part", "theme"
+#: Where the theme's words are: its message template, and the search box's text that Jupyter Book sets.
+THEME_TEMPLATE = "pydata_sphinx_theme/locale/sphinx.pot"
+SEARCH_BAR = "Search this book..."
 #: Directives whose argument is a title, translated as a segment of its own.
 TITLED = frozenset(
     "admonition exercise hint note tip important warning seealso dropdown topic sidebar attention caution".split()
@@ -50,6 +67,9 @@ TITLED = frozenset(
 PROSE_OPTIONS = frozenset({"alt"})
 #: The contexts of the figure texts in a code cell's metadata.
 CAPTION, ALT = "caption", "alt"
+#: The context of a problem set's instructions for handing it in (Otter's ``export_cell``).
+INSTRUCTIONS = "instructions"
+_INSTRUCTIONS = re.compile(r'^(\s+instructions:\s*)"((?:[^"\\]|\\.)*)"\s*$', re.M)
 
 _FENCE = re.compile(r"^(\s*)(`{3,}|:{3,})\s*(\{([\w:-]+)\})?\s*(.*)$")
 _OPTION = re.compile(r"^\s*:([\w-]+):(.*)$")
@@ -171,6 +191,8 @@ _PROTECTED = re.compile(
     r"|\]\([^)\s]+\)"  # link addresses
     r"|\{\w+\}"  # the placeholders of the library's messages ({v} m/s)
     r"|</?\w+>"  # HTML tags in the library's messages (I<sub>Ryy</sub>)
+    r"|%\(\w+\)s"  # the theme's placeholders (%(copyright)s)
+    r'|\bhref="[^"]*"'  # the theme's link addresses
 )
 #: Markdown emphasis in a role's text ({term}`*weave* <weave>`): MyST shows it as asterisks.
 _EMPHASIS_IN_ROLE = re.compile(r"\{(?!eval\})[\w:-]+\}`[^`]*\*[^`]*`")
@@ -209,6 +231,239 @@ def form(text: str) -> Counter:
     return keys
 
 
+#: The context of the words that a code cell writes for its reader: what it prints, a figure's
+#: titles, labels and legends. The code itself (names, comments, docstrings) is the same in both
+#: editions; only these string literals are translated.
+CODE = "code"
+#: Keyword arguments whose value is words for the reader; any other keyword's value is code
+#: (``loc="upper right"``, ``color="k"``) and stays as it is.
+TEXT_KEYWORDS = frozenset({"label", "labels", "title", "xlabel", "ylabel", "alt"})
+#: Calls whose arguments are words for the reader (a one-word literal counts only there, or as
+#: one of :data:`TEXT_KEYWORDS`: elsewhere ``"weave"`` or ``"real"`` is a name in the code).
+TEXT_CALLS = frozenset(
+    "print set_title set_xlabel set_ylabel suptitle supxlabel supylabel text annotate figtext "
+    "set_label legend markdown_table Markdown HTML".split()
+)
+_STRING = re.compile(r"^([rRbBuUfF]{0,2})('''|\"\"\"|'|\")(.*)\2$", re.S)
+#: What is not words in a literal: format fields, math, LaTeX commands, HTML tags, units.
+_NOT_WORDS = re.compile(r"\{[^{}]*\}|\$[^$]*\$|\\[A-Za-z]+|<[^<>]*>|\[[^\[\]]*\]")
+
+
+@dataclasses.dataclass(frozen=True)
+class CodeText:
+    """One string literal of a code cell that is words for the reader: ``source[start:stop]`` is
+    its ``body``, between its prefix and quotes (``f`` and ``"`` in ``f"at {v} m/s"``)."""
+
+    start: int
+    stop: int
+    body: str
+    prefix: str
+    quote: str
+
+
+def _is_words(body: str) -> bool:
+    """Whether a literal's body has a word of two letters or more outside its fields and math."""
+    return bool(re.search(r"[A-Za-z]{2,}", _NOT_WORDS.sub(" ", body)))
+
+
+def _is_code_context(node: ast.AST, parents: dict, multiword: bool) -> bool:
+    """Whether a literal is code by where it stands: a docstring, or a keyword argument that is
+    not :data:`TEXT_KEYWORDS` (``loc="upper right"``); and for a one-word literal also an index,
+    a comparison, an assertion's test or a dictionary key. A literal of several words is words
+    even there: it is translated alike wherever it stands in the page, hidden checks included,
+    so that a dictionary keyed by it still finds its keys."""
+    child, parent = node, parents.get(node)
+    if isinstance(parent, ast.Expr):
+        return True  # a docstring, or a string as a statement
+    while parent is not None and not isinstance(parent, ast.stmt):
+        if isinstance(parent, ast.keyword) and parent.arg not in TEXT_KEYWORDS:
+            return True
+        if not multiword and (
+            isinstance(parent, (ast.Compare, ast.Subscript))
+            or (isinstance(parent, ast.Dict) and child in parent.keys)
+        ):
+            return True
+        child, parent = parent, parents.get(parent)
+    # an assertion's message is words (a problem set's feedback); its test is code
+    return not multiword and isinstance(parent, ast.Assert) and child is not parent.msg
+
+
+def _in_text_position(node: ast.AST, parents: dict) -> bool:
+    """Whether a literal is (inside) an argument of one of :data:`TEXT_CALLS`, the value of one of
+    :data:`TEXT_KEYWORDS`, or an item of a list or tuple of labels: of strings only, one of them of
+    several words (a table's header; not a record such as ``("placement", "pole placement", K)``)."""
+    child, parent = node, parents.get(node)
+    if (
+        isinstance(parent, (ast.List, ast.Tuple))
+        and all(isinstance(e, (ast.Constant, ast.JoinedStr, ast.Starred)) for e in parent.elts)
+        and any(isinstance(e, ast.Constant) and re.search(r"\s", str(e.value)) for e in parent.elts)
+    ):
+        return True
+    while parent is not None and not isinstance(parent, ast.stmt):
+        if isinstance(parent, ast.keyword) and parent.arg in TEXT_KEYWORDS:
+            return True
+        if isinstance(parent, ast.Call) and child in parent.args:
+            name = getattr(parent.func, "attr", getattr(parent.func, "id", ""))
+            if name in TEXT_CALLS:
+                return True
+        child, parent = parent, parents.get(parent)
+    return False
+
+
+def translate_evals(markdown: str, translate) -> str:
+    """``markdown`` with each quoted literal of several words in its ``{eval}`` expressions replaced
+    by its translation as a code text (``translate(text, CODE)``): the prose reads the code's
+    dictionaries by their keys, and a key of several words is translated in the code.
+
+    >>> translate = {("below the range", CODE): "abaixo da faixa"}.get
+    >>> translate_evals("At {eval}`rel['below the range']` %.", lambda t, c: translate((t, c), t))
+    "At {eval}`rel['abaixo da faixa']` %."
+    """
+
+    def literal(match: re.Match[str]) -> str:
+        quote, text = match.group(1), match.group(2)
+        new = translate(text, CODE) if re.search(r"\s", text) else text
+        return quote + (text if quote in new or "`" in new else new) + quote
+
+    def expression(match: re.Match[str]) -> str:
+        # single quotes first: a key inside an f-string between double quotes (f"{rel['a b']}")
+        inner = re.sub(r"(')([^'`]*)'", literal, match.group(1))
+        return "{eval}`" + re.sub(r'(")([^"`]*)"', literal, inner) + "`"
+
+    return re.sub(r"\{eval\}`([^`]*)`", expression, markdown)
+
+
+def code_texts(source: str) -> list[CodeText]:
+    """The string literals of a code cell's ``source`` that are words for its reader, in order.
+
+    Examples
+    --------
+    >>> cell = 'ax.set_xlabel("speed v [m/s]")\\nax.legend(loc="upper right")\\nprint(f"at {v:.1f} m/s", d["key"])'
+    >>> [t.body for t in code_texts(cell)]
+    ['speed v [m/s]', 'at {v:.1f} m/s']
+    >>> code_texts("%matplotlib inline")  # not Python: nothing to translate
+    []
+    """
+    import io
+    import tokenize
+
+    try:
+        tree = ast.parse(source)
+        tokens = list(tokenize.generate_tokens(io.StringIO(source).readline))
+    except (SyntaxError, tokenize.TokenError):
+        return []
+    lines = source.splitlines(keepends=True)
+    starts = [0]
+    for line in lines:
+        starts.append(starts[-1] + len(line))
+
+    def offset(row: int, col: int, byte_col: bool = False) -> int:
+        text = lines[row - 1] if row - 1 < len(lines) else ""
+        return starts[row - 1] + (len(text.encode()[:col].decode(errors="ignore")) if byte_col else col)
+
+    parents = {child: node for node in ast.walk(tree) for child in ast.iter_child_nodes(node)}
+    spans = [
+        (offset(n.lineno, n.col_offset, True), offset(n.end_lineno, n.end_col_offset, True))
+        for n in ast.walk(tree)
+        if (isinstance(n, ast.JoinedStr) or (isinstance(n, ast.Constant) and isinstance(n.value, str)))
+        and not isinstance(parents.get(n), (ast.JoinedStr, ast.FormattedValue))
+        and (
+            not _is_code_context(n, parents, multiword=True)
+            if re.search(r"\s", ast.get_source_segment(source, n) or "")
+            else not _is_code_context(n, parents, multiword=False) and _in_text_position(n, parents)
+        )
+    ]
+    found = []
+    for tok in tokens:
+        if tok.type != tokenize.STRING:
+            continue
+        start = offset(*tok.start)
+        literal = _STRING.match(tok.string)
+        if not literal or "b" in literal.group(1).lower() or not any(a <= start < b for a, b in spans):
+            continue
+        prefix, quote, body = literal.groups()
+        if _is_words(body):
+            head = start + len(prefix) + len(quote)
+            found.append(CodeText(head, head + len(body), body, prefix, quote))
+    return found
+
+
+def _translate_instructions(source: str, translate) -> str:
+    """A problem set's configuration (a raw cell) with its hand-in instructions translated."""
+    return _INSTRUCTIONS.sub(lambda m: f'{m.group(1)}"{translate(m.group(2), INSTRUCTIONS)}"', source)
+
+
+def _hidden(cell) -> bool:
+    """Whether a cell is left out of every page (``remove-cell``): a check, whose words no reader sees."""
+    return "remove-cell" in cell.get("metadata", {}).get("tags", [])
+
+
+def code_form(prefix: str, quote: str, body: str) -> Counter | None:
+    """What a code text's translation must keep: its format fields (as code), escapes, math and
+    numbers; ``None`` if ``body`` between ``prefix`` and ``quote`` is not one string literal.
+
+    Examples
+    --------
+    >>> code_form("f", '"', "at {v:.1f} m/s\\n") == code_form("f", '"', "a {v:.1f} m/s\\n")
+    True
+    >>> code_form("f", '"', 'a "{v}"') is None  # the quote ends the literal
+    True
+    """
+    try:
+        with warnings.catch_warnings():  # an invalid escape is the English's own (a warning in it too)
+            warnings.simplefilter("ignore", (SyntaxWarning, DeprecationWarning))
+            tree = ast.parse(prefix + quote + body + quote, mode="eval").body
+    except SyntaxError:
+        return None
+    if not isinstance(tree, (ast.Constant, ast.JoinedStr)) or not isinstance(getattr(tree, "value", ""), str):
+        return None
+    keys: Counter = Counter()
+    words = body
+    if isinstance(tree, ast.JoinedStr):
+        keys.update(ast.unparse(v) for v in tree.values if isinstance(v, ast.FormattedValue))
+        words = " ".join(v.value for v in tree.values if isinstance(v, ast.Constant))
+    keys.update(re.findall(r"\\.|\$[^$]*\$", body))
+    keys.update(_NUMBER.findall(re.sub(r"\$[^$]*\$", " ", words)))
+    return keys
+
+
+def with_language(source: str, language: str) -> str:
+    """``source``, a notebook's first cell that imports bikelib, with the library's language set to
+    ``language`` after its imports (:func:`bikelib.i18n.set_language`): the edition's notebooks
+    speak their language in JupyterLab too, where no build sets ``$BIKELIB_LANGUAGE``.
+
+    >>> cell = "import numpy as np\\nimport bikelib\\n\\np = bikelib.benchmark()"
+    >>> print(with_language(cell, "pt_BR"))
+    import numpy as np
+    import bikelib
+    from bikelib.i18n import set_language
+    <BLANKLINE>
+    set_language("pt_BR")
+    <BLANKLINE>
+    p = bikelib.benchmark()
+    """
+    body = ast.parse(source).body
+    imports = 0
+    while imports < len(body) and isinstance(body[imports], (ast.Import, ast.ImportFrom)):
+        imports += 1
+    lines = source.split("\n")
+    end = body[imports - 1].end_lineno if imports else 0
+    setting = ["from bikelib.i18n import set_language", "", f"set_language({language!r})".replace("'", '"')]
+    rest = lines[end:]
+    return "\n".join([*lines[:end], *setting, *([""] if rest and rest[0].strip() else []), *rest])
+
+
+def _imports_bikelib(source: str) -> bool:
+    return bool(re.search(r"^(import|from) bikelib\b", source, re.M))
+
+
+def translate_code(source: str, translate) -> str:
+    """``source`` with the body of each of its :func:`code_texts` replaced by ``translate(body, CODE)``."""
+    for text in reversed(code_texts(source)):
+        source = source[: text.start] + translate(text.body, CODE) + source[text.stop :]
+    return source
+
+
 @dataclasses.dataclass(frozen=True)
 class Message:
     """One message of a page's catalogue: the English, its context, and where it is."""
@@ -216,6 +471,8 @@ class Message:
     msgid: str
     msgctxt: str | None
     where: str
+    #: a code text's prefix and quote (``("f", '"')``), which its translation must fit between
+    literal: tuple[str, str] = ("", "")
 
 
 def page_messages(path: Path) -> list[Message]:
@@ -229,18 +486,32 @@ def page_messages(path: Path) -> list[Message]:
         for k, cell in enumerate(nb.cells):
             if cell.cell_type == "markdown":
                 found += [Message(s.text, None, f"{rel}:cell {k}") for s in segments(cell.source)]
+            elif cell.cell_type == "raw":
+                found += [
+                    Message(m.group(2), INSTRUCTIONS, f"{rel}:cell {k}")
+                    for m in _INSTRUCTIONS.finditer(cell.source)
+                ]
             elif cell.cell_type == "code":
                 meta = cell.metadata.get("mystnb", {})
                 caption = meta.get("figure", {}).get("caption")
                 alt = meta.get("image", {}).get("alt")
                 found += [Message(caption, CAPTION, f"{rel}:cell {k}")] if caption else []
                 found += [Message(alt, ALT, f"{rel}:cell {k}")] if alt else []
+                if not _hidden(cell):
+                    found += [
+                        Message(t.body, CODE, f"{rel}:cell {k}", (t.prefix, t.quote))
+                        for t in code_texts(cell.source)
+                    ]
     elif path.name == "_toc.yml":
-        title = yaml.safe_load((path.parent / "_config.yml").read_text(encoding="utf-8"))["title"]
-        found = [Message(title, TITLE, "_config.yml")]
+        config = yaml.safe_load((path.parent / "_config.yml").read_text(encoding="utf-8"))
+        found = [
+            Message(config["title"], TITLE, "_config.yml"),
+            Message(config["author"], AUTHOR, "_config.yml"),
+        ]
         found += [
             Message(part["caption"], PART, rel) for part in _toc(path).get("parts", []) if "caption" in part
         ]
+        found += [Message(text, THEME, where) for text, where in theme_words()]
     else:
         found = [Message(s.text, None, rel) for s in segments(path.read_text(encoding="utf-8"))]
     seen: set[tuple[str, str | None]] = set()
@@ -252,14 +523,38 @@ def page_messages(path: Path) -> list[Message]:
     return unique
 
 
+def theme_words() -> list[tuple[str, str]]:
+    """``(English, where)`` for each word of the site's theme that a page shows: the messages of
+    :data:`THEME_TEMPLATE` (in the installed theme), and :data:`SEARCH_BAR`."""
+    import importlib.util
+
+    spec = importlib.util.find_spec(THEME_TEMPLATE.split("/")[0])
+    template = Path(spec.origin).parent.parent / THEME_TEMPLATE if spec and spec.origin else None
+    found = [(SEARCH_BAR, "jupyter_book/config.py")]
+    if template is not None and template.is_file():
+        found += [(e.msgid, THEME_TEMPLATE) for e in polib.pofile(str(template)) if e.msgid]
+    return found
+
+
 def _toc(path: Path) -> dict:
     """The table of contents (``_toc.yml``) as a dict."""
     return yaml.safe_load(path.read_text(encoding="utf-8"))
 
 
 def pages() -> list[Path]:
-    """The translated pages of the book, in a fixed order, and last the library (its figures' words)."""
-    return sorted(p for pattern in PAGE_GLOBS for p in ROOT.glob(pattern)) + [ROOT / "bikelib"]
+    """The translated pages, in a fixed order: the book's, the problem sets' and last the library
+    (its figures' words)."""
+    return book_pages() + assignment_pages() + [ROOT / "bikelib"]
+
+
+def book_pages() -> list[Path]:
+    """The book's translated pages (:data:`PAGE_GLOBS`)."""
+    return sorted(p for pattern in PAGE_GLOBS for p in ROOT.glob(pattern))
+
+
+def assignment_pages() -> list[Path]:
+    """The problem sets' translated pages (:data:`ASSIGNMENT_GLOBS`)."""
+    return sorted(p for pattern in ASSIGNMENT_GLOBS for p in ROOT.glob(pattern))
 
 
 def catalogue_path(language: str, page: Path) -> Path:
@@ -276,12 +571,23 @@ SITE_SCRIPTS = ("book/_static/explorer.js",)
 _JS_MESSAGE = re.compile(r'\bt\(\s*"((?:[^"\\]|\\.)*)"')
 
 
+#: The library's data files of words: the exercises' hints (written by ``python -m answers``).
+HINTS = "bikelib/exercises/answers.json"
+
+
 def library_messages(package: Path) -> list[Message]:
     """The library's words: the literal first argument of every call of ``_`` or ``N_`` in its code,
-    and of ``t`` in the site's scripts that show them (:data:`SITE_SCRIPTS`)."""
-    import ast
+    of ``t`` in the site's scripts that show them (:data:`SITE_SCRIPTS`), and the exercises' hints
+    (:data:`HINTS`, which :func:`bikelib.exercises.check` translates)."""
+    import json
 
     found = []
+    hints = package.parent / HINTS
+    if hints.is_file():
+        for label, entry in sorted(json.loads(hints.read_text(encoding="utf-8")).items()):
+            found.append(Message(entry["hint"], None, f"{HINTS}:{label}"))
+            if re.fullmatch(r"[a-z]{4,}", entry.get("unit", "")):  # a unit that is a word: "parameters"
+                found.append(Message(entry["unit"], None, f"{HINTS}:{label}"))
     for rel in SITE_SCRIPTS:
         script = package.parent / rel
         if script.is_file():
@@ -392,7 +698,15 @@ def problems(language: str, only: str = "") -> list[str]:
                 found.append(
                     f"{head}: emphasis inside a role's text is shown as asterisks (MyST does not parse it)"
                 )
-            elif form(e.msgstr) != form(e.msgid):
+            elif m.msgctxt == CODE and code_form(*m.literal, e.msgstr) is None:
+                found.append(f"{head}: the translation is not a string literal between {m.literal}")
+            elif m.msgctxt == CODE and code_form(*m.literal, e.msgstr) != code_form(*m.literal, m.msgid):
+                before, after = code_form(*m.literal, m.msgid), code_form(*m.literal, e.msgstr)
+                found.append(
+                    f"{head}: the translation changes the code's fields, escapes or numbers: "
+                    f"lost {dict(before - after)}, added {dict(after - before)}"
+                )
+            elif m.msgctxt != CODE and form(e.msgstr) != form(e.msgid):
                 lost, added = form(e.msgid) - form(e.msgstr), form(e.msgstr) - form(e.msgid)
                 found.append(
                     f"{head}: the translation changes its form: lost {dict(lost)}, added {dict(added)}"
@@ -417,33 +731,56 @@ def translator(language: str, page: Path):
 
 def write_if_changed(path: Path, data: bytes) -> bool:
     """Write ``data`` to ``path`` unless it holds them already (its time stays: Sphinx reads it
-    again only if it changed); whether it was written."""
+    again only if it changed); whether it was written. The file is replaced whole (written beside
+    it, then renamed), so that a process reading it meanwhile sees the old or the new one."""
+    import os
+    import tempfile
+
     if path.is_file() and path.read_bytes() == data:
         return False
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(data)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(handle, "wb") as file:
+        file.write(data)
+    os.chmod(temporary, 0o644)  # as a file written the usual way (mkstemp makes it private)
+    os.replace(temporary, path)
     return True
 
 
-def apply(language: str, out: Path) -> list[Path]:
-    """Write the translated pages into ``out`` (same relative paths); returns the pages written."""
+def apply(language: str, out: Path, which: list[Path] | None = None) -> list[Path]:
+    """Write the translated pages into ``out`` (same relative paths): ``which`` of :func:`pages`
+    (by default the book's, :func:`book_pages`); returns the pages written."""
     written = []
-    for page in pages():
+    for page in book_pages() if which is None else which:
         if page.is_dir():  # the library translates its own words (bikelib.i18n)
             continue
         translate = translator(language, page)
         target = out / page.relative_to(ROOT)
         if page.suffix == ".ipynb":
             nb = nbformat.read(page, as_version=4)
+            first = next(
+                (
+                    c
+                    for c in nb.cells
+                    if c.cell_type == "code" and not _hidden(c) and _imports_bikelib(c.source)
+                ),
+                None,
+            )
+            if first is not None:
+                first.source = with_language(first.source, language)
             for cell in nb.cells:
                 if cell.cell_type == "markdown":
-                    cell.source = translate_markdown(cell.source, translate)
+                    cell.source = translate_evals(translate_markdown(cell.source, translate), translate)
+                elif cell.cell_type == "raw":
+                    cell.source = _translate_instructions(cell.source, translate)
                 elif cell.cell_type == "code":
                     meta = cell.metadata.get("mystnb", {})
                     if "caption" in meta.get("figure", {}):
                         meta["figure"]["caption"] = translate(meta["figure"]["caption"], CAPTION)
                     if "alt" in meta.get("image", {}):
                         meta["image"]["alt"] = translate(meta["image"]["alt"], ALT)
+                    # every cell, hidden checks too: a literal of the visible code means the same there
+                    cell.source = translate_code(cell.source, translate)
             text = nbformat.writes(nb) + "\n"
         elif page.name == "_toc.yml":
             toc = _toc(page)

@@ -470,3 +470,52 @@ def test_a_bicycle_comes_from_the_id_alone():
         student_bicycle("no spaces please")
     with pytest.raises(TypeError, match="student_id = 20260001: write your student ID as a string"):
         student_bicycle(20260001)
+
+
+@pytest.fixture(scope="module")
+def assigned_pt(tmp_path_factory) -> dict[str, Path]:
+    """``otter assign`` of every set in Portuguese (translated from ``locales/pt_BR``)."""
+    out = tmp_path_factory.mktemp("assignments-pt")
+    return {name: build.assign(name, out, run_tests=False, language="pt_BR") for name in build.SETS}
+
+
+@pytest.mark.parametrize("name", build.SETS)
+def test_the_portuguese_set_is_the_english_set_in_portuguese(assigned, assigned_pt, name):
+    """The same cells, questions and public tests; no solution shown; the questions, the tests'
+    feedback and the hand-in instructions in Portuguese; the code the English code."""
+    assert build.leaks(assigned_pt[name], "pt_BR") == []
+    en = nbformat.read(assigned[name] / "student" / f"{name}.ipynb", as_version=4)
+    pt = nbformat.read(assigned_pt[name] / "student" / f"{name}.ipynb", as_version=4)
+    assert [c.cell_type for c in pt.cells] == [c.cell_type for c in en.cells]
+    assert sorted(pt.metadata["otter"]["tests"]) == sorted(en.metadata["otter"]["tests"])
+    prose = [(e.source, p.source) for e, p in zip(en.cells, pt.cells) if e.cell_type == "markdown"]
+    same = [e for e, p in prose if e == p and re.search(r"[A-Za-z]{3,}", e)]
+    assert not same, same  # every paragraph with words is translated
+    text = "\n".join(p for _, p in prose)
+    assert "**Questão 1" in text and "número de matrícula" in text
+    assert any(
+        "Envie o arquivo zip" in c.source or "envie o arquivo zip" in c.source.lower() for c in pt.cells
+    )
+    feedback = json.dumps(pt.metadata["otter"]["tests"], ensure_ascii=False)
+    english = json.dumps(en.metadata["otter"]["tests"], ensure_ascii=False)
+    assert feedback != english and "deve" in feedback  # the public tests' messages
+    setting = [c for c in pt.cells if 'set_language("pt_BR")' in c.source]
+    assert len(setting) == 1, "the library's words in Portuguese, from the first cell"
+
+
+def test_a_portuguese_submission_is_graded_as_an_english_one(assigned_pt, tmp_path):
+    """The grader reads values only: the Portuguese solution earns every point, and the Portuguese
+    student folder has its README in Portuguese."""
+    folder, out = tmp_path / "class", tmp_path / "grades"
+    folder.mkdir()
+    nbformat.write(_solution(assigned_pt, "control", "P1"), folder / "P1.ipynb")
+    grade.grade_class("control", folder, out, jobs=1)
+    with open(out / "control.csv", encoding="utf-8") as table:
+        (row,) = csv.DictReader(table)
+    assert row["autograded total (/8)"] == "8", row
+    build.handout([assigned_pt["stability"]], "pt_BR")
+    readme = (assigned_pt["stability"] / "student" / "README.txt").read_text(encoding="utf-8")
+    assert (
+        readme.startswith("# Lista de exercícios stability") and "pip install -r requirements.txt" in readme
+    )
+    assert "jupyter lab stability.ipynb" in readme

@@ -9,6 +9,8 @@ target or a typed number. Each detector is proved on a planted defect.
 
 from __future__ import annotations
 
+import re
+
 import nbformat
 import polib
 import pytest
@@ -17,6 +19,22 @@ from tests.conftest import script
 
 translation = script("translation")
 LANGUAGE = "pt_BR"
+CELL = """\
+fig, axes = plt.subplot_mosaic([["amp", "phase"]])
+axes["amp"].set_xlabel("speed v [m/s]")
+axes["amp"].plot(v, s, label="weave", color="tab:blue")
+axes["amp"].legend(loc="upper right")
+print(f"stable from {lo:.3f} to {hi:.3f} m/s", modes["weave"], shown["steer torque"])
+rows.append([name, ", ".join(roots) or "none"])
+markdown_table(["parameter", "value"], rows)
+header = ["$m_B$ [kg]", "boundary", "exact [m/s]"]
+
+
+def shown(x):
+    \"\"\"A docstring is code, not output.\"\"\"
+    assert x > 0, f"x = {x} must be positive"
+    return f"{x:.2f} kg" if x != "key" else ""
+"""
 
 
 def test_every_message_of_the_english_is_translated_in_form():
@@ -105,6 +123,7 @@ def _one_page_book(tmp_path, monkeypatch, english: str):
     monkeypatch.setattr(translation, "LOCALES", tmp_path / "locales")
     monkeypatch.setattr(translation, "PAGE_GLOBS", ("*.md",))
     monkeypatch.setattr(translation, "pages", lambda: [tmp_path / "page.md"])  # and no library
+    monkeypatch.setattr(translation, "book_pages", lambda: [tmp_path / "page.md"])
     return tmp_path / "page.md"
 
 
@@ -151,3 +170,130 @@ def test_emphasis_inside_a_role_is_refused(tmp_path, monkeypatch):
     po[0].msgstr = "O *{term}`weave <weave>`* cresce."
     po.save(str(path))
     assert translation.problems(LANGUAGE) == []
+
+
+def test_the_words_a_code_cell_writes_are_its_messages_and_nothing_else():
+    """print, titles, labels, table headers and assertion messages are messages; one-word
+    mosaic and dictionary keys, ``loc=`` and ``color=``, one-word comparisons, a lone ``"none"``
+    and docstrings are code."""
+    assert [t.body for t in translation.code_texts(CELL)] == [
+        "speed v [m/s]",
+        "weave",
+        "stable from {lo:.3f} to {hi:.3f} m/s",
+        "steer torque",  # a key of several words is words, translated alike wherever it is
+        "parameter",
+        "value",
+        "boundary",  # one word among labels of several: a table's header
+        "exact [m/s]",
+        "x = {x} must be positive",
+        "{x:.2f} kg",
+    ]
+
+
+def _strings_blanked(source: str) -> str:
+    """The syntax tree of ``source`` with every string constant emptied: what the code does."""
+    import ast
+
+    class Blank(ast.NodeTransformer):
+        def visit_Constant(self, node):
+            return ast.Constant("") if isinstance(node.value, str) else node
+
+    return ast.dump(Blank().visit(ast.parse(source)))
+
+
+def test_the_translated_code_cells_are_the_english_code():
+    """In every notebook of the book and the problem sets, each code cell of the Portuguese edition
+    parses and is the English cell's code but for its words: same names, calls, format fields
+    and numbers; only the string literals of :func:`code_texts` differ."""
+    changed = 0
+    for page in translation.pages():
+        if page.suffix != ".ipynb":
+            continue
+        translate = translation.translator(LANGUAGE, page)
+        for cell in nbformat.read(page, as_version=4).cells:
+            if cell.cell_type != "code" or not translation.code_texts(cell.source):
+                continue
+            portuguese = translation.translate_code(cell.source, translate)
+            assert _strings_blanked(portuguese) == _strings_blanked(cell.source), (page.name, cell.source)
+            changed += portuguese != cell.source
+    assert changed > 100, changed  # the check compared translated cells, not English ones
+
+
+@pytest.mark.parametrize(
+    ("english", "portuguese", "why"),
+    [
+        ("at {v:.3f} m/s", "a {v:.2f} m/s", "{v:.3f}"),  # a format spec changed: another number shown
+        ("at {v:.3f} m/s", "a {velocidade:.3f} m/s", "{v:.3f}"),  # a field renamed: a NameError
+        ("M before:\\n", "M antes:", "\\n"),  # an escape lost
+        ("width {w:.1f} m at 5 m/s", "largura {w:.1f} m a 6 m/s", "5"),  # a typed number changed
+        ("roll $\\phi$", "inclinação", "$\\phi$"),  # math lost
+        ("the {name}", 'o "{name}"', None),  # the literal's own quote ends it: not one literal
+    ],
+)
+def test_the_code_form_check_sees_what_a_translation_broke(english, portuguese, why):
+    """Positive controls of :func:`code_form` on an f-string literal between double quotes."""
+    before, after = translation.code_form("f", '"', english), translation.code_form("f", '"', portuguese)
+    if why is None:
+        assert after is None
+    else:
+        assert why in before - after, (before, after)
+
+
+def test_a_broken_code_translation_fails_the_catalogue_check(tmp_path, monkeypatch):
+    """The checker applies the code rules to a code cell's messages: a planted lost field is listed."""
+    monkeypatch.setattr(translation, "ROOT", tmp_path)
+    monkeypatch.setattr(translation, "LOCALES", tmp_path / "locales")
+    page = tmp_path / "page.ipynb"
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell('print(f"stable from {lo:.3f} m/s")')]
+    nbformat.write(nb, page)
+    monkeypatch.setattr(translation, "pages", lambda: [page])
+    assert translation.update(LANGUAGE) == {"new": 1}
+    path = translation.catalogue_path(LANGUAGE, page)
+    po = polib.pofile(str(path), wrapwidth=0)
+    assert po[0].msgctxt == translation.CODE
+    po[0].msgstr = "autoestável a partir de {lo:.2f} m/s"
+    po.save(str(path))
+    (problem,) = translation.problems(LANGUAGE)
+    assert "changes the code's fields" in problem and "{lo:.3f}" in problem
+    po[0].msgstr = "autoestável a partir de {lo:.3f} m/s"
+    po.save(str(path))
+    assert translation.problems(LANGUAGE) == []
+    out = tmp_path / "out"
+    translation.apply(LANGUAGE, out, [page])
+    (cell,) = nbformat.read(out / "page.ipynb", as_version=4).cells
+    assert cell.source == 'print(f"autoestável a partir de {lo:.3f} m/s")'
+
+
+def test_a_key_the_prose_reads_is_translated_in_the_prose_too(tmp_path, monkeypatch):
+    """A dictionary key of several words is translated in the code; the prose's ``{eval}`` that
+    reads it (the same expression in both editions) gets the same translation, or it would fail
+    in Portuguese. Planted: a page whose prose reads a translated key; its Portuguese runs."""
+    monkeypatch.setattr(translation, "ROOT", tmp_path)
+    monkeypatch.setattr(translation, "LOCALES", tmp_path / "locales")
+    page = tmp_path / "page.ipynb"
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [
+        nbformat.v4.new_code_cell('rel = {"below the range": 1.5}\nprint(*rel)'),
+        nbformat.v4.new_markdown_cell("It is {eval}`f\"{rel['below the range']:.1f}\"` % below."),
+    ]
+    nbformat.write(nb, page)
+    monkeypatch.setattr(translation, "pages", lambda: [page])
+    translation.update(LANGUAGE)
+    path = translation.catalogue_path(LANGUAGE, page)
+    po = polib.pofile(str(path), wrapwidth=0)
+    for entry in po:
+        entry.msgstr = (
+            "abaixo da faixa"
+            if entry.msgctxt
+            else entry.msgid.replace("It is", "É").replace("% below", "% abaixo")
+        )
+    po.save(str(path))
+    assert translation.problems(LANGUAGE) == []
+    translation.apply(LANGUAGE, tmp_path / "out", [page])
+    code, prose = nbformat.read(tmp_path / "out" / "page.ipynb", as_version=4).cells
+    assert code.source == 'rel = {"abaixo da faixa": 1.5}\nprint(*rel)'
+    assert prose.source == "É {eval}`f\"{rel['abaixo da faixa']:.1f}\"` % abaixo."
+    namespace: dict = {}
+    exec(code.source.replace("print(*rel)", ""), namespace)
+    assert eval(re.search(r"\{eval\}`(.*)`", prose.source).group(1), namespace) == "1.5"
