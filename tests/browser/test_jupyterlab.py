@@ -51,6 +51,11 @@ from tests.browser.conftest import CHROMIUM_FLAGS, INSTALL_CHROMIUM, ROOT, chrom
 from tests.conftest import EVAL, exercise_labels, expected_exercise_numbers, jupyterlab_cells, toc_notebooks
 
 NOTEBOOKS = [Path(n).name + ".ipynb" for n in toc_notebooks()]
+#: The Portuguese edition's notebooks (``make book`` writes them into ``_build/pt_BR/src``), as a
+#: Portuguese student downloads them; two chapters, rich in the words their code writes.
+PT_SOURCES = ROOT / "_build" / "pt_BR" / "src" / "notebooks"
+PT_NOTEBOOKS = ["pt/06_eigenvalues_vs_speed.ipynb", "pt/11_controllers.ipynb"]
+ALL_NOTEBOOKS = NOTEBOOKS + PT_NOTEBOOKS
 BIB_KEYS = set(re.findall(r"@\w+\{([^,\s]+),", (ROOT / "book" / "references.bib").read_text()))
 RUN_TIMEOUT_S = 300
 #: Run All again if, this long after it, no visible code cell has started
@@ -165,6 +170,8 @@ def lab_dir(tmp_path_factory) -> Path:
     """The server's folder: ``notebooks/`` holds a copy of the book's notebooks."""
     work = tmp_path_factory.mktemp("lab")
     shutil.copytree(ROOT / "notebooks", work / "notebooks")
+    if PT_SOURCES.is_dir():
+        shutil.copytree(PT_SOURCES, work / "notebooks" / "pt")
     return work
 
 
@@ -337,6 +344,7 @@ class LabRuns(dict):
         self.browser, self.url, self.shots = browser, url, shots
 
     def __missing__(self, name: str) -> LabRun:
+        _source(name)  # a Portuguese notebook that make book has not written skips (fails under CI)
         self[name] = run_all(self.browser, self.url, name, self.shots / name.replace(".ipynb", ".png"))
         return self[name]
 
@@ -349,17 +357,21 @@ def lab_runs(lab_browser, lab_url) -> LabRuns:
 
 
 def _source(name: str):
+    if name.startswith("pt/"):
+        if not (PT_SOURCES / Path(name).name).is_file():
+            skip_or_fail(f"the Portuguese notebooks are not in {PT_SOURCES}: run `make book`")
+        return nbformat.read(PT_SOURCES / Path(name).name, as_version=4).cells
     return nbformat.read(ROOT / "notebooks" / name, as_version=4).cells
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_every_cell_is_shown(lab_runs, name):
     assert len(lab_runs[name].cells) == len(_source(name)), "JupyterLab did not show every cell"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_figures_are_visible_outputs(lab_runs, name):
     cells = lab_runs[name].cells
     expected = [i for i, c in enumerate(_source(name)) if c.cell_type == "code" and "plt.show()" in c.source]
@@ -368,14 +380,14 @@ def test_figures_are_visible_outputs(lab_runs, name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_no_error_output(lab_runs, name):
     errors = {i: c["errors"] for i, c in enumerate(lab_runs[name].cells) if c["errors"]}
     assert not errors, f"{name}: {errors}"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_markdown_shows_no_raw_myst_and_every_number(lab_runs, name):
     problems = []
     for i, (cell, src) in enumerate(zip(lab_runs[name].cells, _source(name))):
@@ -399,7 +411,7 @@ def test_markdown_shows_no_raw_myst_and_every_number(lab_runs, name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_only_citations_are_unresolved(lab_runs, name):
     assert lab_runs[name].unresolved <= BIB_KEYS, (
         f"{name}: references that read as bare labels in JupyterLab: "
@@ -408,7 +420,7 @@ def test_only_citations_are_unresolved(lab_runs, name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_solutions_are_collapsed(lab_runs, name):
     """After Run All: every dropdown of a solution is closed, its code collapsed."""
     cells, problems, inside = lab_runs[name].cells, [], False
@@ -480,7 +492,7 @@ def exercise_numbers(cells: list[dict], sources) -> list[str]:
     numbers = []
     for cell, src in zip(cells, sources):
         if src.cell_type == "markdown" and exercise_labels(src.source):
-            found = re.search(r"Exercise\s+(\d+(?:\.\d+)*)", cell["text"])
+            found = re.search(r"(?:Exercise|Exercício)\s+(\d+(?:\.\d+)*)", cell["text"])
             numbers.append(found[1] if found else "no number")
     return numbers
 
@@ -490,11 +502,12 @@ def open_gates(cells: list[dict], sources) -> list[str]:
     lab, problems, inside = jupyterlab_cells(), [], False
     for i, (cell, src) in enumerate(zip(cells, sources)):
         text = src.source.strip() if src.cell_type == "markdown" else ""
-        if text == lab.GATE_OPEN:
+        gate = src.get("id", "").endswith("-gate") and "solution" in src.metadata.get("tags", [])
+        if text == lab.GATE_OPEN or gate:  # a gate's heading, in the notebook's language
             inside = True
             if not cell["visible"]:
                 problems.append(f"cell {i}: the gate's heading is not shown")
-        elif text == lab.GATE_CLOSE:
+        elif text == lab.GATE_CLOSE or src.get("id", "").endswith("-gate-end"):
             inside = False
         elif inside and cell["visible"]:
             problems.append(f"cell {i}: a solution's cell shows without a click")
@@ -528,14 +541,14 @@ DETECTORS = {
 
 @pytest.mark.slow
 @pytest.mark.parametrize("what", DETECTORS)
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_a_student_sees_what_the_site_shows(lab_runs, name, what):
     found = DETECTORS[what](lab_runs[name].cells, _source(name))
     assert not found, f"{name}: {what}:\n" + "\n".join(found)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_a_table_a_cell_writes_is_a_table(lab_runs, name):
     """A cell that writes a table (bikelib.tables.markdown_table, or the notation page's) shows
     a table in JupyterLab, as on the site."""
@@ -550,11 +563,30 @@ def test_a_table_a_cell_writes_is_a_table(lab_runs, name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
+@pytest.mark.parametrize("name", ALL_NOTEBOOKS)
 def test_exercises_are_numbered_as_on_the_site(lab_runs, name):
     assert exercise_numbers(lab_runs[name].cells, _source(name)) == expected_exercise_numbers(
         f"notebooks/{Path(name).stem}"
     )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", PT_NOTEBOOKS)
+def test_a_portuguese_notebook_reads_in_portuguese_with_the_english_numbers(lab_runs, name):
+    """After Run All, the Portuguese notebook's prose and what its code prints are Portuguese (but
+    names and symbols), and every output shows the numbers of the English notebook's output."""
+    from tests.browser.test_site_editions import english_blocks, english_left, numbers
+
+    pt, en = lab_runs[name].cells, lab_runs[Path(name).name].cells
+    assert len(pt) == len(en)
+    prose = [c["prose"] for c in pt if c["markdown"] and c["visible"]]
+    assert not english_blocks([" ".join(p.split()) for p in prose]), english_blocks(prose)
+    outputs_en = [" ".join(" ".join(c["outputsShown"]).split()) for c in en if not c["markdown"]]
+    outputs_pt = [" ".join(" ".join(c["outputsShown"]).split()) for c in pt if not c["markdown"]]
+    assert sum(bool(o) for o in outputs_pt) >= 5
+    assert english_left(outputs_en, outputs_pt) == []
+    differ = [(en_, pt_) for en_, pt_ in zip(outputs_en, outputs_pt) if numbers([en_]) != numbers([pt_])]
+    assert not differ, differ
 
 
 PLANTED = "planted_defects.ipynb"

@@ -17,12 +17,13 @@ what would hide content from the reader:
   1280 px; the animation as wide as the column.
 
 The tests below each assert one kind of defect away. Screenshots go next to the
-site: each chapter's first screen to ``_build/screenshots/`` (PNG), whole pages
-to ``_build/screenshots/<width>/`` (JPEG).
+site: each chapter's first screen to ``_build/screenshots/`` (PNG), and with
+``make screenshots`` whole pages to ``_build/screenshots/<width>/`` (JPEG).
 """
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -64,6 +65,9 @@ INSPECT_PAGE = """async () => {
 
 
 WIDTHS = {"desktop": (1280, 900), "phone": (390, 844)}
+#: Whole pages as JPEG too, for a person to look at (``make screenshots``); the tests measure the
+#: pages themselves, so ``make test`` takes only each chapter's first screen.
+FULL_PAGES = bool(os.environ.get("BIKELIB_FULL_SCREENSHOTS"))
 MIN_TEXT_PX = 9.0
 
 MEASURE = """async () => {
@@ -216,13 +220,14 @@ def visit_site(site: Path, base: str, context, screenshots: Path) -> dict[str, d
                     stem = path[:-5].replace("/", "__")
                     if name == "desktop":
                         page.screenshot(path=str(screenshots / f"{stem}.png"))
-                    page.screenshot(  # JPEG: a long page's PNG takes half as long again to encode
-                        path=str(screenshots / str(w) / f"{stem}.jpg"),
-                        full_page=True,
-                        type="jpeg",
-                        quality=85,
-                        timeout=180_000,
-                    )
+                    if FULL_PAGES:
+                        page.screenshot(  # JPEG: a long page's PNG takes half as long again to encode
+                            path=str(screenshots / str(w) / f"{stem}.jpg"),
+                            full_page=True,
+                            type="jpeg",
+                            quality=85,
+                            timeout=180_000,
+                        )
         finally:
             page.close()
     return reports

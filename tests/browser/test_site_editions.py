@@ -19,6 +19,8 @@ from urllib.parse import urljoin
 import pytest
 from bs4 import BeautifulSoup
 
+from bikelib import PARAMETER_NAMES
+from bikelib.model import QUANTITY_NAMES
 from tests.browser.conftest import skip_or_fail
 
 PREFIX = "pt"
@@ -159,6 +161,147 @@ def test_every_page_shows_the_same_numbers_in_both_editions(site, pt_site):
     assert not differ, differ
 
 
+#: Words that both editions write in what code shows: units, symbols, the code's names (the
+#: library's functions and parameters, variables printed beside their values), the modes' field
+#: names, and words that Portuguese writes as English does.
+SAME_WORDS = frozenset(
+    """
+    kg rad deg sec fig
+    phi delta psi lambda lam sigma omega beta det min max sqrt asinh tan cos sin log
+    weave capsize caster benchmark lqr pbh tms bikelib float control riccati routh hurwitz
+    carvallo whipple true false
+    real linear zero zeros lateral final total vertical normal singular torque torques rel
+    angular laplace encoder
+    """.split()
+) | {name.lower() for name in (*PARAMETER_NAMES, *QUANTITY_NAMES)}
+#: What code writes in English in both editions, on purpose: names of models and exercises,
+#: display math, and the library's refusals (its errors are English, as Python's are).
+NOT_WORDS = re.compile(
+    r"\bex-[\w-]+|two-mass-skate|\\\[.*?\\\]|\\begin\{\w+\}|\\end\{\w+\}"
+    r"|[^.]*break the triangle inequality.*"
+    r"|\bOnce Loop Reflect\b",  # matplotlib's animation buttons
+    re.S,
+)
+
+
+def output_blocks(page: BeautifulSoup) -> list[str]:
+    """The text of each cell output of a page's article, in order (printed lines, tables, feedback)."""
+    article = page.find("article") or page
+    for name in article.select("div.cell_output code"):  # the library's names in a table it writes
+        name.decompose()
+    return [" ".join(out.get_text(" ").split()) for out in article.select("div.cell_output")]
+
+
+def figure_blocks(page: BeautifulSoup, path: Path) -> list[str]:
+    """The words of each SVG figure of a page's article, in order: its titles, labels, legends and
+    annotations. Tick labels are left out: where the axes fall depends on how long the words
+    around them are, and so which round numbers label them."""
+    import xml.etree.ElementTree as ET
+
+    def texts(element, in_ticks: bool = False) -> list[str]:
+        in_ticks = in_ticks or re.match(r"[xy]tick_\d", element.get("id", "")) is not None
+        if element.tag.rsplit("}", 1)[-1] == "text":
+            # mathtext writes a glyph per tspan, its spaces too; its italic glyphs are symbols
+            glyphs = [
+                t.text or ""
+                for t in element
+                if t.tag.rsplit("}", 1)[-1] == "tspan" and "oblique" not in t.get("style", "")
+            ]
+            text = "".join(glyphs) if len(element) else element.text or ""
+            return [] if in_ticks else [text.replace("\xa0", " ").strip()]
+        return [t for child in element for t in texts(child, in_ticks)]
+
+    article = page.find("article") or page
+    blocks = []
+    for img in article.find_all("img"):
+        src = img.get("src", "")
+        if src.endswith(".svg"):
+            found = texts(ET.parse((path.parent / src).resolve()).getroot())
+            blocks.append(" | ".join(t for t in found if t))
+    return blocks
+
+
+def words(text: str) -> set[str]:
+    """The words of three letters or more of ``text``, lower case, math and :data:`NOT_WORDS` left out."""
+    text = NOT_WORDS.sub(" ", re.sub(r"\$[^$]*\$|\\\(.*?\\\)", " ", text))
+    return {w.lower() for w in re.findall(r"(?<![\w\\])[A-Za-z]{3,}(?![\w])", text)}
+
+
+def english_left(english: list[str], portuguese: list[str]) -> list[tuple[int, list[str]]]:
+    """``(block, words)`` for each pair of blocks (the same output or figure in both editions) whose
+    Portuguese keeps English words other than :data:`SAME_WORDS`."""
+    return [
+        (k, sorted((words(en) & words(pt)) - SAME_WORDS))
+        for k, (en, pt) in enumerate(zip(english, portuguese))
+        if (words(en) & words(pt)) - SAME_WORDS
+    ]
+
+
+def code_written(root: Path, rel: str) -> list[str]:
+    """What the code of a page writes: each cell output, then each figure."""
+    page = soup(root / rel)
+    return output_blocks(page) + figure_blocks(page, root / rel)
+
+
+def test_the_detector_of_english_in_outputs_sees_a_label_left_english(site):
+    """Positive control: an untranslated axis label and a printed line are found; units, symbols
+    and the modes' names are not English."""
+    english = ["speed v [m/s] | 0.0 | 2.5", "self-stable from 4.2924 to 6.0243 m/s", "weave 0.5 kg rad"]
+    portuguese = ["speed v [m/s] | 0.0 | 2.5", "autoestável de 4.2924 a 6.0243 m/s", "weave 0.5 kg rad"]
+    assert english_left(english, portuguese) == [(0, ["speed"])]
+    page = site / "notebooks" / "06_eigenvalues_vs_speed.html"  # a mathtext title is read whole
+    assert " = 50 kg: real parts" in " | ".join(figure_blocks(soup(page), page))
+    assert english_left(english[1:], ["self-stable de 4.2924 a 6.0243 m/s"]) == [(0, ["self", "stable"])]
+
+
+def test_the_code_of_the_portuguese_edition_writes_portuguese_and_the_same_numbers(site, pt_site):
+    """Every cell output and figure of the Portuguese pages: no English word left (but names and
+    symbols), and exactly the numbers of the English edition's same output or figure."""
+    left, differ, compared = {}, {}, 0
+    for rel in sorted(book_pages(site)):
+        english, portuguese = code_written(site, rel), code_written(pt_site, rel)
+        assert len(english) == len(portuguese), rel
+        compared += len(english)
+        if found := english_left(english, portuguese):
+            left[rel] = [(k, w, portuguese[k][:90]) for k, w in found]
+        for k, (en, pt) in enumerate(zip(english, portuguese)):
+            if numbers([en]) != numbers([pt]):
+                differ.setdefault(rel, []).append((k, dict(numbers([en]) - numbers([pt])), pt[:90]))
+    assert compared > 150, compared
+    assert not left, f"English left in the outputs of {len(left)} page(s): {left}"
+    assert not differ, differ
+
+
+def chrome_words(page: BeautifulSoup) -> set[str]:
+    """What a page shows around its article: the theme's texts, tooltips, labels and placeholders."""
+    for tag in page(["script", "style", "article"]):
+        tag.decompose()
+    shown = {" ".join(t.split()) for t in page.find_all(string=True) if t.strip()}
+    for tag in page.find_all(True):
+        shown |= {tag[a] for a in ("title", "aria-label", "placeholder") if tag.get(a)}
+    return shown
+
+
+def theme_words_in_english() -> set[str]:
+    """The theme's words that the Portuguese edition translates (``msgctxt "theme"``), in English."""
+    from tests.conftest import script
+
+    return {text for text, _ in script("translation").theme_words()}
+
+
+def test_the_theme_speaks_the_edition_s_language(site, pt_site):
+    """Around the article (skip link, search box, page navigation, colour modes) the Portuguese
+    pages show none of the theme's English words; the English pages show them (positive control)."""
+    english = theme_words_in_english()
+    on_english = chrome_words(soup(site / "notebooks" / "06_eigenvalues_vs_speed.html")) & english
+    assert {"Skip to main content", "Back to top", "Search this book...", "On this page"} <= on_english
+    left = {}
+    for rel in sorted(book_pages(pt_site)):
+        if found := chrome_words(soup(pt_site / rel)) & english:
+            left[rel] = sorted(found)
+    assert not left, left
+
+
 EXPLORER_PAGE = "notebooks/08_design_and_explorer.html"
 
 
@@ -232,8 +375,23 @@ def test_search_works_within_each_language(site_url, pt_site, browser_context):
     assert len(english) >= 5 and not any(f"/{PREFIX}/" in url for url in english)
 
 
+def code_of(source: str) -> str:
+    """What a code cell does: its syntax tree with every string emptied (the words it writes are
+    the edition's), without the line that sets the library's language."""
+    import ast
+
+    class Blank(ast.NodeTransformer):
+        def visit_Constant(self, node):
+            return ast.Constant("") if isinstance(node.value, str) else node
+
+    lines = [line for line in source.split("\n") if "set_language" not in line]
+    return ast.dump(Blank().visit(ast.parse("\n".join(lines))))
+
+
 def test_the_portuguese_download_has_the_same_code_and_translated_prose(site, pt_site):
-    """Each edition's zip holds its notebooks: code cells identical in both, prose in the edition's language."""
+    """Each edition's zip holds its notebooks: the same code in both (but the words it writes, and
+    the Portuguese notebook's setting of the library's language in its first cell), prose in the
+    edition's language."""
     import json
     import zipfile
 
@@ -243,13 +401,19 @@ def test_the_portuguese_download_has_the_same_code_and_translated_prose(site, pt
 
     english, portuguese = notebooks(site), notebooks(pt_site)
     assert english.keys() == portuguese.keys() and len(english) >= 15
+    changed = 0
     for name in english:
         cells = [(c["cell_type"], "".join(c["source"])) for c in english[name]["cells"]]
         translated = [(c["cell_type"], "".join(c["source"])) for c in portuguese[name]["cells"]]
         assert [kind for kind, _ in cells] == [kind for kind, _ in translated], name
-        assert [s for k, s in cells if k == "code"] == [s for k, s in translated if k == "code"], name
+        code_en = [s for k, s in cells if k == "code"]
+        code_pt = [s for k, s in translated if k == "code"]
+        assert [code_of(s) for s in code_en] == [code_of(s) for s in code_pt], name
+        assert sum('set_language("pt_BR")' in s for s in code_pt) == 1, name
+        changed += sum(e != p for e, p in zip(code_en, code_pt))
         prose = [s for k, s in translated if k == "markdown" and len(s.split()) >= MIN_WORDS]
         assert prose and not english_blocks(prose), (name, english_blocks(prose)[:2])
+    assert changed > 100, changed  # the words the code writes are Portuguese
 
 
 #: Markdown emphasis left as asterisks in rendered text (MyST does not parse a role's text: a
