@@ -69,6 +69,22 @@ def master(name: str, language: str = "en") -> Path:
     return written
 
 
+#: The sentences that Otter writes into a student notebook (the submission cell, the answer
+#: placeholders), as a page of the catalogues: translated in a set's other languages.
+OTTER_WORDS = HERE / "OTTER.md"
+
+
+def translate_otter_words(notebook: Path, language: str) -> None:
+    """Translate, in the markdown cells of ``notebook``, the sentences of :data:`OTTER_WORDS`."""
+    translation = _module(HERE.parent / "scripts" / "translation.py")
+    translate = translation.translator(language, OTTER_WORDS)
+    nb = nbformat.read(notebook, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            cell.source = translation.translate_markdown(cell.source, translate)
+    nbformat.write(nb, notebook)
+
+
 def set_dir(out: Path, name: str, language: str = "en") -> Path:
     """Where the set ``name`` in ``language`` is built: ``out/name``, or ``out/<language>/name``."""
     return Path(out).resolve() / ("" if language == "en" else language) / name
@@ -89,6 +105,9 @@ def assign(name: str, out: Path = DEFAULT_OUT, run_tests: bool = True, language:
 
     dest = set_dir(out, name, language)
     otter_assign(str(master(name, language)), str(dest), no_pdfs=True, no_run_tests=not run_tests)
+    if language != "en":
+        for notebook in (dest / "student" / f"{name}.ipynb", dest / "autograder" / f"{name}.ipynb"):
+            translate_otter_words(notebook, language)
     (made,) = (dest / "autograder").glob(f"{name}-autograder_*.zip")
     made.replace(autograder_zip(dest))
     return dest

@@ -49,13 +49,31 @@ LOCALES = ROOT / "locales"
 #: pages are translated too; the docstrings they show stay in English, as the code does),
 #: and ``_toc.yml``: the parts' captions and the book's title (of ``_config.yml``).
 PAGE_GLOBS = ("notebooks/*.ipynb", "book/*.md", "book/api/*.md", "_toc.yml")
-#: The graded problem sets (``assignments/build.py --language``): each master notebook, and the
-#: instructions handed out beside it.
-ASSIGNMENT_GLOBS = ("assignments/*/*.ipynb", "assignments/HANDOUT.md")
+#: The graded problem sets (``assignments/build.py --language``): each master notebook, the
+#: instructions handed out beside it, and the words that Otter writes into a student notebook.
+ASSIGNMENT_GLOBS = ("assignments/*/*.ipynb", "assignments/HANDOUT.md", "assignments/OTTER.md")
 #: The contexts of the book's structure: its title, author and a part's caption, and the words of
 #: the site's theme (pydata-sphinx-theme has no Portuguese; its words go into the edition's
 #: ``sphinx.po``, scripts/translated_edition.py).
 TITLE, AUTHOR, PART, THEME = "title", "author", "part", "theme"
+#: The first line of a hidden check (scripts/jupyterlab_cells.py), a comment that JupyterLab shows
+#: of the collapsed cell: translated as a message of ``_toc.yml``'s catalogue, and kept a comment.
+CHECK = "check"
+
+
+def _sibling(name: str):
+    """The script ``name`` beside this one, as a module (the scripts are not a package)."""
+    import importlib.util
+
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name(f"{name}.py"))
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+CHECK_HEADER = _sibling("jupyterlab_cells").CHECK_HEADER
 #: Where the theme's words are: its message template, and the search box's text that Jupyter Book sets.
 THEME_TEMPLATE = "pydata_sphinx_theme/locale/sphinx.pot"
 SEARCH_BAR = "Search this book..."
@@ -512,6 +530,7 @@ def page_messages(path: Path) -> list[Message]:
             Message(part["caption"], PART, rel) for part in _toc(path).get("parts", []) if "caption" in part
         ]
         found += [Message(text, THEME, where) for text, where in theme_words()]
+        found.append(Message(CHECK_HEADER, CHECK, "scripts/jupyterlab_cells.py"))
     else:
         found = [Message(s.text, None, rel) for s in segments(path.read_text(encoding="utf-8"))]
     seen: set[tuple[str, str | None]] = set()
@@ -698,6 +717,8 @@ def problems(language: str, only: str = "") -> list[str]:
                 found.append(
                     f"{head}: emphasis inside a role's text is shown as asterisks (MyST does not parse it)"
                 )
+            elif m.msgctxt == CHECK and not re.fullmatch(r"# [^\n]+", e.msgstr):
+                found.append(f"{head}: the translation must stay a one-line comment (# ...)")
             elif m.msgctxt == CODE and code_form(*m.literal, e.msgstr) is None:
                 found.append(f"{head}: the translation is not a string literal between {m.literal}")
             elif m.msgctxt == CODE and code_form(*m.literal, e.msgstr) != code_form(*m.literal, m.msgid):
@@ -768,6 +789,7 @@ def apply(language: str, out: Path, which: list[Path] | None = None) -> list[Pat
             )
             if first is not None:
                 first.source = with_language(first.source, language)
+            header = translator(language, ROOT / "_toc.yml")(CHECK_HEADER, CHECK)
             for cell in nb.cells:
                 if cell.cell_type == "markdown":
                     cell.source = translate_evals(translate_markdown(cell.source, translate), translate)
@@ -781,6 +803,8 @@ def apply(language: str, out: Path, which: list[Path] | None = None) -> list[Pat
                         meta["image"]["alt"] = translate(meta["image"]["alt"], ALT)
                     # every cell, hidden checks too: a literal of the visible code means the same there
                     cell.source = translate_code(cell.source, translate)
+                    if _hidden(cell) and cell.source.startswith(CHECK_HEADER + "\n"):
+                        cell.source = header + cell.source[len(CHECK_HEADER) :]
             text = nbformat.writes(nb) + "\n"
         elif page.name == "_toc.yml":
             toc = _toc(page)

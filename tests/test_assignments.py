@@ -489,7 +489,8 @@ def test_the_portuguese_set_is_the_english_set_in_portuguese(assigned, assigned_
     assert [c.cell_type for c in pt.cells] == [c.cell_type for c in en.cells]
     assert sorted(pt.metadata["otter"]["tests"]) == sorted(en.metadata["otter"]["tests"])
     prose = [(e.source, p.source) for e, p in zip(en.cells, pt.cells) if e.cell_type == "markdown"]
-    same = [e for e, p in prose if e == p and re.search(r"[A-Za-z]{3,}", e)]
+    words = [re.sub(r"<!--.*?-->", " ", e, flags=re.S) for e, _ in prose]  # Otter's markers are not words
+    same = [e for (e, p), w in zip(prose, words) if e == p and re.search(r"[A-Za-z]{3,}", w)]
     assert not same, same  # every paragraph with words is translated
     text = "\n".join(p for _, p in prose)
     assert "**Questão 1" in text and "número de matrícula" in text
@@ -498,7 +499,7 @@ def test_the_portuguese_set_is_the_english_set_in_portuguese(assigned, assigned_
     )
     feedback = json.dumps(pt.metadata["otter"]["tests"], ensure_ascii=False)
     english = json.dumps(en.metadata["otter"]["tests"], ensure_ascii=False)
-    assert feedback != english and "deve" in feedback  # the public tests' messages
+    assert feedback != english and re.search(r"[áéíóúâêôãõç]", feedback)  # the public tests' messages
     setting = [c for c in pt.cells if 'set_language("pt_BR")' in c.source]
     assert len(setting) == 1, "the library's words in Portuguese, from the first cell"
 

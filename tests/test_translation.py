@@ -297,3 +297,39 @@ def test_a_key_the_prose_reads_is_translated_in_the_prose_too(tmp_path, monkeypa
     namespace: dict = {}
     exec(code.source.replace("print(*rel)", ""), namespace)
     assert eval(re.search(r"\{eval\}`(.*)`", prose.source).group(1), namespace) == "1.5"
+
+
+def test_a_hidden_check_says_what_it_is_in_the_edition_s_language(tmp_path, monkeypatch):
+    """JupyterLab shows a collapsed hidden check as its first line, a comment: the Portuguese
+    notebook's says it in Portuguese, and a translation that is not a comment is refused."""
+    monkeypatch.setattr(translation, "ROOT", tmp_path)
+    monkeypatch.setattr(translation, "LOCALES", tmp_path / "locales")
+    (tmp_path / "_config.yml").write_text("title: A book\nauthor: Someone\n", encoding="utf-8")
+    (tmp_path / "_toc.yml").write_text("root: page\n", encoding="utf-8")
+    page = tmp_path / "page.ipynb"
+    nb = nbformat.v4.new_notebook()
+    check = nbformat.v4.new_code_cell(
+        f"{translation.CHECK_HEADER}\nassert x == 1", metadata={"tags": ["remove-cell"]}
+    )
+    nb.cells = [nbformat.v4.new_code_cell("x = 1"), check]
+    nbformat.write(nb, page)
+    toc = tmp_path / "_toc.yml"
+    monkeypatch.setattr(translation, "pages", lambda: [toc, page])
+    monkeypatch.setattr(translation, "theme_words", lambda: [])
+    translation.update(LANGUAGE)
+    path = translation.catalogue_path(LANGUAGE, toc)
+    po = polib.pofile(str(path), wrapwidth=0)
+    for entry in po:
+        entry.msgstr = "Um livro" if entry.msgctxt == translation.TITLE else "Alguém"
+    header = po.find(translation.CHECK_HEADER, msgctxt=translation.CHECK)
+    header.msgstr = "Uma verificação dos números acima"  # planted: not a comment
+    po.save(str(path))
+    assert [p.split(": ", 2)[2] for p in translation.problems(LANGUAGE)] == [
+        "the translation must stay a one-line comment (# ...)"
+    ]
+    header.msgstr = "# Uma verificação dos números acima (o site omite esta célula)"
+    po.save(str(path))
+    assert translation.problems(LANGUAGE) == []
+    translation.apply(LANGUAGE, tmp_path / "out", [page])
+    cells = nbformat.read(tmp_path / "out" / "page.ipynb", as_version=4).cells
+    assert cells[1].source == "# Uma verificação dos números acima (o site omite esta célula)\nassert x == 1"

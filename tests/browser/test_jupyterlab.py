@@ -572,10 +572,11 @@ def test_exercises_are_numbered_as_on_the_site(lab_runs, name):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", PT_NOTEBOOKS)
-def test_a_portuguese_notebook_reads_in_portuguese_with_the_english_numbers(lab_runs, name):
+def test_a_portuguese_notebook_reads_in_portuguese(lab_runs, name):
     """After Run All, the Portuguese notebook's prose and what its code prints are Portuguese (but
-    names and symbols), and every output shows the numbers of the English notebook's output."""
-    from tests.browser.test_site_editions import english_blocks, english_left, numbers
+    names and symbols). (JupyterLab's outputs are read to 200 characters here, which end at other
+    numbers in each language: the site's test compares the numbers of every output.)"""
+    from tests.browser.test_site_editions import english_blocks, english_left
 
     pt, en = lab_runs[name].cells, lab_runs[Path(name).name].cells
     assert len(pt) == len(en)
@@ -585,8 +586,6 @@ def test_a_portuguese_notebook_reads_in_portuguese_with_the_english_numbers(lab_
     outputs_pt = [" ".join(" ".join(c["outputsShown"]).split()) for c in pt if not c["markdown"]]
     assert sum(bool(o) for o in outputs_pt) >= 5
     assert english_left(outputs_en, outputs_pt) == []
-    differ = [(en_, pt_) for en_, pt_ in zip(outputs_en, outputs_pt) if numbers([en_]) != numbers([pt_])]
-    assert not differ, differ
 
 
 PLANTED = "planted_defects.ipynb"

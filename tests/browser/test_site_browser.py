@@ -180,9 +180,13 @@ def visit_site(site: Path, base: str, context, screenshots: Path) -> dict[str, d
             ),
         )
         page.on("pageerror", lambda e: now[0].console_errors.append(f"uncaught: {e}"))
-        page.on(
+        page.on(  # not ERR_ABORTED: a lazy image still loading when the tab goes on to the next page
             "requestfailed",
-            lambda r: r.url.startswith(base) and now[0].failed_requests.append(f"{r.url}: {r.failure}"),
+            lambda r: (
+                r.url.startswith(base)
+                and r.failure != "net::ERR_ABORTED"
+                and now[0].failed_requests.append(f"{r.url}: {r.failure}")
+            ),
         )
         page.on(
             "response",
