@@ -73,7 +73,11 @@ def _sibling(name: str):
     return sys.modules[name]
 
 
-CHECK_HEADER = _sibling("jupyterlab_cells").CHECK_HEADER
+def check_header() -> str:
+    """The first line of a hidden check, from scripts/jupyterlab_cells.py (read when needed)."""
+    return _sibling("jupyterlab_cells").CHECK_HEADER
+
+
 #: Where the theme's words are: its message template, and the search box's text that Jupyter Book sets.
 THEME_TEMPLATE = "pydata_sphinx_theme/locale/sphinx.pot"
 SEARCH_BAR = "Search this book..."
@@ -530,7 +534,7 @@ def page_messages(path: Path) -> list[Message]:
             Message(part["caption"], PART, rel) for part in _toc(path).get("parts", []) if "caption" in part
         ]
         found += [Message(text, THEME, where) for text, where in theme_words()]
-        found.append(Message(CHECK_HEADER, CHECK, "scripts/jupyterlab_cells.py"))
+        found.append(Message(check_header(), CHECK, "scripts/jupyterlab_cells.py"))
     else:
         found = [Message(s.text, None, rel) for s in segments(path.read_text(encoding="utf-8"))]
     seen: set[tuple[str, str | None]] = set()
@@ -772,6 +776,8 @@ def apply(language: str, out: Path, which: list[Path] | None = None) -> list[Pat
     """Write the translated pages into ``out`` (same relative paths): ``which`` of :func:`pages`
     (by default the book's, :func:`book_pages`); returns the pages written."""
     written = []
+    english = check_header()
+    header = translator(language, ROOT / "_toc.yml")(english, CHECK)  # a hidden check's first line
     for page in book_pages() if which is None else which:
         if page.is_dir():  # the library translates its own words (bikelib.i18n)
             continue
@@ -789,7 +795,6 @@ def apply(language: str, out: Path, which: list[Path] | None = None) -> list[Pat
             )
             if first is not None:
                 first.source = with_language(first.source, language)
-            header = translator(language, ROOT / "_toc.yml")(CHECK_HEADER, CHECK)
             for cell in nb.cells:
                 if cell.cell_type == "markdown":
                     cell.source = translate_evals(translate_markdown(cell.source, translate), translate)
@@ -803,8 +808,8 @@ def apply(language: str, out: Path, which: list[Path] | None = None) -> list[Pat
                         meta["image"]["alt"] = translate(meta["image"]["alt"], ALT)
                     # every cell, hidden checks too: a literal of the visible code means the same there
                     cell.source = translate_code(cell.source, translate)
-                    if _hidden(cell) and cell.source.startswith(CHECK_HEADER + "\n"):
-                        cell.source = header + cell.source[len(CHECK_HEADER) :]
+                    if _hidden(cell) and cell.source.startswith(english + "\n"):
+                        cell.source = header + cell.source[len(english) :]
             text = nbformat.writes(nb) + "\n"
         elif page.name == "_toc.yml":
             toc = _toc(page)

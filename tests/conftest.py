@@ -190,3 +190,16 @@ def revealed(value: np.ndarray, text: str, integers: bool) -> list[str]:
             forms = shown_forms(part) | ({f"{part:.0f}"} if integers and part.is_integer() else set())
             found += [f for f in forms if re.search(rf"(?<![\d.]){re.escape(f)}(?!\d)", text)]
     return found
+
+
+def code_without_words(source: str) -> str:
+    """What a code cell does: its syntax tree with every string emptied, and without the line that
+    sets the library's language (the Portuguese edition's two differences from the English)."""
+    import ast
+
+    class Blank(ast.NodeTransformer):
+        def visit_Constant(self, node):
+            return ast.Constant("") if isinstance(node.value, str) else node
+
+    lines = [line for line in source.split("\n") if "set_language" not in line]
+    return ast.dump(Blank().visit(ast.parse("\n".join(lines))))

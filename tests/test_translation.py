@@ -15,7 +15,7 @@ import nbformat
 import polib
 import pytest
 
-from tests.conftest import script
+from tests.conftest import code_without_words, script
 
 translation = script("translation")
 LANGUAGE = "pt_BR"
@@ -190,17 +190,6 @@ def test_the_words_a_code_cell_writes_are_its_messages_and_nothing_else():
     ]
 
 
-def _strings_blanked(source: str) -> str:
-    """The syntax tree of ``source`` with every string constant emptied: what the code does."""
-    import ast
-
-    class Blank(ast.NodeTransformer):
-        def visit_Constant(self, node):
-            return ast.Constant("") if isinstance(node.value, str) else node
-
-    return ast.dump(Blank().visit(ast.parse(source)))
-
-
 def test_the_translated_code_cells_are_the_english_code():
     """In every notebook of the book and the problem sets, each code cell of the Portuguese edition
     parses and is the English cell's code but for its words: same names, calls, format fields
@@ -214,7 +203,7 @@ def test_the_translated_code_cells_are_the_english_code():
             if cell.cell_type != "code" or not translation.code_texts(cell.source):
                 continue
             portuguese = translation.translate_code(cell.source, translate)
-            assert _strings_blanked(portuguese) == _strings_blanked(cell.source), (page.name, cell.source)
+            assert code_without_words(portuguese) == code_without_words(cell.source), (page.name, cell.source)
             changed += portuguese != cell.source
     assert changed > 100, changed  # the check compared translated cells, not English ones
 
@@ -309,7 +298,7 @@ def test_a_hidden_check_says_what_it_is_in_the_edition_s_language(tmp_path, monk
     page = tmp_path / "page.ipynb"
     nb = nbformat.v4.new_notebook()
     check = nbformat.v4.new_code_cell(
-        f"{translation.CHECK_HEADER}\nassert x == 1", metadata={"tags": ["remove-cell"]}
+        f"{translation.check_header()}\nassert x == 1", metadata={"tags": ["remove-cell"]}
     )
     nb.cells = [nbformat.v4.new_code_cell("x = 1"), check]
     nbformat.write(nb, page)
@@ -321,7 +310,7 @@ def test_a_hidden_check_says_what_it_is_in_the_edition_s_language(tmp_path, monk
     po = polib.pofile(str(path), wrapwidth=0)
     for entry in po:
         entry.msgstr = "Um livro" if entry.msgctxt == translation.TITLE else "Alguém"
-    header = po.find(translation.CHECK_HEADER, msgctxt=translation.CHECK)
+    header = po.find(translation.check_header(), msgctxt=translation.CHECK)
     header.msgstr = "Uma verificação dos números acima"  # planted: not a comment
     po.save(str(path))
     assert [p.split(": ", 2)[2] for p in translation.problems(LANGUAGE)] == [

@@ -22,6 +22,7 @@ from bs4 import BeautifulSoup
 from bikelib import PARAMETER_NAMES
 from bikelib.model import QUANTITY_NAMES
 from tests.browser.conftest import skip_or_fail
+from tests.conftest import code_without_words
 
 PREFIX = "pt"
 #: English words that Portuguese prose does not use; a paragraph mostly of other words is not English.
@@ -375,19 +376,6 @@ def test_search_works_within_each_language(site_url, pt_site, browser_context):
     assert len(english) >= 5 and not any(f"/{PREFIX}/" in url for url in english)
 
 
-def code_of(source: str) -> str:
-    """What a code cell does: its syntax tree with every string emptied (the words it writes are
-    the edition's), without the line that sets the library's language."""
-    import ast
-
-    class Blank(ast.NodeTransformer):
-        def visit_Constant(self, node):
-            return ast.Constant("") if isinstance(node.value, str) else node
-
-    lines = [line for line in source.split("\n") if "set_language" not in line]
-    return ast.dump(Blank().visit(ast.parse("\n".join(lines))))
-
-
 def test_the_portuguese_download_has_the_same_code_and_translated_prose(site, pt_site):
     """Each edition's zip holds its notebooks: the same code in both (but the words it writes, and
     the Portuguese notebook's setting of the library's language in its first cell), prose in the
@@ -408,7 +396,7 @@ def test_the_portuguese_download_has_the_same_code_and_translated_prose(site, pt
         assert [kind for kind, _ in cells] == [kind for kind, _ in translated], name
         code_en = [s for k, s in cells if k == "code"]
         code_pt = [s for k, s in translated if k == "code"]
-        assert [code_of(s) for s in code_en] == [code_of(s) for s in code_pt], name
+        assert [code_without_words(s) for s in code_en] == [code_without_words(s) for s in code_pt], name
         assert sum('set_language("pt_BR")' in s for s in code_pt) == 1, name
         changed += sum(e != p for e, p in zip(code_en, code_pt))
         prose = [s for k, s in translated if k == "markdown" and len(s.split()) >= MIN_WORDS]
