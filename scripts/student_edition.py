@@ -308,11 +308,19 @@ def build(
         html_env = doctrees / HTML_ENVIRONMENT
         if html_env.is_file():
             os.replace(html_env, doctrees / "environment.pickle")
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
-    command = ["jupyter-book", "build", str(src), "-W", "-n", "--keep-going", "--path-output", str(out)]
+    command = ["build", str(src), "-W", "-n", "--keep-going", "--path-output", str(out)]
     if student:
         command += ["--config", str(student_config(src, out))]
-    return subprocess.run(command, env=env).returncode  # the jupyter-book of this Python's environment
+    return jupyter_book(command)
+
+
+def jupyter_book(arguments: list[str], **environment: str) -> int:
+    """Run the ``jupyter-book`` of this Python's environment with ``arguments`` (and ``environment``
+    added to the process's variables); its exit status."""
+    path = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
+    return subprocess.run(
+        ["jupyter-book", *arguments], env={**os.environ, "PATH": path, **environment}
+    ).returncode
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -13,10 +13,8 @@ and ``book/_ext/editions.py`` links every page to the same page in the other edi
 from __future__ import annotations
 
 import argparse
-import os
 import re
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -25,7 +23,7 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the scripts beside this one
 import translation  # noqa: E402
-from student_edition import book_files  # noqa: E402
+from student_edition import book_files, jupyter_book  # noqa: E402
 
 ROOT = translation.ROOT
 #: Where each edition lives in the site, from its root: English at the root.
@@ -110,19 +108,16 @@ def build(language: str, out: Path) -> int:
     """Build the edition in ``out`` (HTML in ``out/_build/html``); the exit status of ``jupyter-book``."""
     copy_sources(language, out)
     edition_config(language, out)
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
-    env["BIKELIB_LANGUAGE"] = language  # the figures' words (bikelib.plotting)
-    command = ["jupyter-book", "build", str(out), "-W", "-n", "--keep-going"]
-    return subprocess.run(command, env=env).returncode
+    # BIKELIB_LANGUAGE: the library's words (its notebooks also set it in their first cell)
+    return jupyter_book(["build", str(out), "-W", "-n", "--keep-going"], BIKELIB_LANGUAGE=language)
 
 
 def build_pdf(language: str, out: Path, site: Path) -> int:
     """The edition's PDF (after its HTML build: the same doctrees, nothing executed again), copied to
     ``book.pdf`` in its part of the site; the exit status of ``jupyter-book``."""
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
-    env["BIKELIB_LANGUAGE"] = language
-    command = ["jupyter-book", "build", str(out), "--builder", "pdflatex", "-W", "-n", "--keep-going"]
-    status = subprocess.run(command, env=env).returncode
+    status = jupyter_book(
+        ["build", str(out), "--builder", "pdflatex", "-W", "-n", "--keep-going"], BIKELIB_LANGUAGE=language
+    )
     if status == 0 and (site / PREFIXES[language]).is_dir():
         shutil.copy2(out / "_build" / "latex" / "book.pdf", site / PREFIXES[language] / "book.pdf")
     return status
